@@ -1,0 +1,71 @@
+# noffset — non-recursive build.  `make` builds the host, its library and every plugin;
+# `make test`, `make bench`, `make demo`, `make install PREFIX=... DESTDIR=...`.
+# A sanitizer build goes to its own tree:  make SAN=1 test   (BUILD defaults to build-asan)
+
+PREFIX ?= /usr/local
+DESTDIR ?=
+SAN ?= 0
+ifeq ($(SAN),1)
+BUILD ?= build-asan
+SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+else
+BUILD ?= build
+SANFLAGS :=
+endif
+
+CC ?= cc
+OPT ?= -O2 -g
+WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter
+CFLAGS ?= $(OPT)
+ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(WARN) $(CFLAGS) $(SANFLAGS) \
+              -Iinclude -Iframework -MMD -MP
+LDFLAGS ?=
+ALL_LDFLAGS := $(LDFLAGS) $(SANFLAGS)
+HOST_LIBS := -lltdl -lcjson -lm
+TEST_LIBS := -lcmocka -lgmp
+
+VERSION := $(shell cat VERSION 2>/dev/null || echo 0.0.0)
+
+.PHONY: all test unit-test bench demo install clean check-deps docs
+all: check-deps
+
+# ---- dependency check: a missing package is named, not a cryptic compiler error ----
+check-deps:
+	@./tests/tools/check-deps.sh
+
+# ---- framework: libnoffset.a (all of framework/ but the CLI) and the noffset binary ----
+include framework/module.mk
+
+# ---- plugins: one folder each, with a three-line module.mk ----
+PLUGINS :=
+define nof_plugin
+PLUGINS += $(1)
+$(1)_SRC := $$(filter-out plugins/$(1)/test_%.c,$$(wildcard plugins/$(1)/*.c))
+$(1)_OBJ := $$(patsubst %.c,$(BUILD)/obj/%.pic.o,$$($(1)_SRC))
+$(BUILD)/plugins/$(1).so: $$($(1)_OBJ)
+	@mkdir -p $$(@D)
+	$$(CC) -shared $$(ALL_LDFLAGS) -Wl,--no-undefined -o $$@ $$^ -lm $$($(1)_LIBS)
+all: $(BUILD)/plugins/$(1).so
+$(1)_TESTS := $$(patsubst plugins/$(1)/%.c,$(BUILD)/tests/plugins/$(1)/%,$$(wildcard plugins/$(1)/test_*.c))
+$(BUILD)/tests/plugins/$(1)/%: plugins/$(1)/%.c $$($(1)_OBJ) $(LIBNOFFSET)
+	@mkdir -p $$(@D)
+	$$(CC) $$(ALL_CFLAGS) -Iplugins/$(1) -o $$@ $$^ $$(ALL_LDFLAGS) $(HOST_LIBS) $(TEST_LIBS)
+UNIT_TESTS += $$($(1)_TESTS)
+endef
+include $(sort $(wildcard plugins/*/module.mk))
+
+$(BUILD)/obj/%.pic.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -fPIC -fvisibility=hidden -c -o $@ $<
+
+$(BUILD)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+# ---- tests ----
+include tests/module.mk
+
+-include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
+
+clean:
+	rm -rf build build-asan

@@ -1,0 +1,18 @@
+# framework/<module>/*.c -> libnoffset.a; framework/cli/*.c -> the noffset binary.
+FW_SRC := $(filter-out framework/cli/%,$(wildcard framework/*/*.c))
+FW_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(FW_SRC))
+CLI_SRC := $(wildcard framework/cli/*.c)
+CLI_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(CLI_SRC))
+LIBNOFFSET := $(BUILD)/lib/libnoffset.a
+NOFFSET_BIN := $(BUILD)/bin/noffset
+
+$(LIBNOFFSET): $(FW_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	ar rcs $@ $^
+
+$(NOFFSET_BIN): $(CLI_OBJ) $(LIBNOFFSET)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(HOST_LIBS)
+
+all: $(NOFFSET_BIN)

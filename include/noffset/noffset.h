@@ -1,0 +1,9 @@
+/* Everything a plugin needs: #include <noffset/noffset.h> */
+#ifndef NOFFSET_NOFFSET_H
+#define NOFFSET_NOFFSET_H
+#include "abi.h"
+#include "host.h"
+#include "mesh.h"
+#include "plugin.h"
+#include "predicates.h"
+#endif
