@@ -17,6 +17,7 @@ CC ?= cc
 OPT ?= -O2 -g
 WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter -Wno-format-truncation
 CFLAGS ?= $(OPT)
+ALL_CFLAGS_VERSION := -DNOF_VERSION_STRING=\"$(VERSION)\"
 ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(WARN) $(CFLAGS) $(SANFLAGS) \
               -Iinclude -Iframework -MMD -MP
 LDFLAGS ?=
@@ -69,3 +70,33 @@ include tests/module.mk
 
 clean:
 	rm -rf build build-asan
+
+# ---- install: binary, plugins, public headers, pkg-config file, pipelines, docs ----
+BINDIR := $(DESTDIR)$(PREFIX)/bin
+PLUGINDIR := $(DESTDIR)$(PREFIX)/lib/noffset/plugins
+INCDIR := $(DESTDIR)$(PREFIX)/include/noffset
+PCDIR := $(DESTDIR)$(PREFIX)/lib/pkgconfig
+SHAREDIR := $(DESTDIR)$(PREFIX)/share/noffset
+DOCDIR := $(DESTDIR)$(PREFIX)/share/doc/noffset
+
+$(BUILD)/noffset.pc: noffset.pc.in VERSION
+	@mkdir -p $(@D)
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' $< > $@
+
+install: all $(BUILD)/noffset.pc
+	install -d $(BINDIR) $(PLUGINDIR) $(INCDIR) $(PCDIR) $(SHAREDIR)/pipelines $(SHAREDIR)/geometry $(DOCDIR)
+	install -m 755 $(NOFFSET_BIN) $(BINDIR)/noffset
+	install -m 755 $(foreach p,$(PLUGINS),$(BUILD)/plugins/$(p).so) $(PLUGINDIR)/
+	install -m 644 include/noffset/*.h $(INCDIR)/
+	install -m 644 $(BUILD)/noffset.pc $(PCDIR)/noffset.pc
+	install -m 644 pipelines/*.json $(SHAREDIR)/pipelines/
+	install -m 644 pipelines/geometry/* $(SHAREDIR)/geometry/
+	install -m 644 docs/*.md $(DOCDIR)/
+
+# ---- demo: the best shipped pipeline on a shipped example ----
+DEMO_PIPELINE ?= $(firstword $(wildcard pipelines/2d-noffset.json pipelines/2d-isotropic.json))
+DEMO_GEOMETRY ?= pipelines/geometry/trench-igbt.poly
+demo: all
+	@mkdir -p $(BUILD)/demo
+	$(NOFFSET_BIN) run $(DEMO_PIPELINE) -i $(DEMO_GEOMETRY) -o $(BUILD)/demo/trench-igbt.msh --report $(BUILD)/demo/report.json
+	$(NOFFSET_BIN) check $(BUILD)/demo/trench-igbt.msh

@@ -16,3 +16,6 @@ $(NOFFSET_BIN): $(CLI_OBJ) $(LIBNOFFSET)
 	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(HOST_LIBS)
 
 all: $(NOFFSET_BIN)
+
+# the CLI reports the release version
+$(CLI_OBJ): ALL_CFLAGS += $(ALL_CFLAGS_VERSION)
