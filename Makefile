@@ -27,12 +27,18 @@ TEST_LIBS := -lcmocka -lgmp
 
 VERSION := $(shell cat VERSION 2>/dev/null || echo 0.0.0)
 
-.PHONY: all test unit-test bench demo install clean check-deps docs
-all: check-deps
+.PHONY: all test unit-test bench demo install clean docs
+all:
 
-# ---- dependency check: a missing package is named, not a cryptic compiler error ----
-check-deps:
-	@./tests/tools/check-deps.sh
+# ---- dependencies: checked (and installed when root) once, before anything is built,
+# so a missing package is named instead of failing as a cryptic compiler error ----
+ifeq ($(filter clean,$(MAKECMDGOALS)),)
+DEPS_GOAL := $(if $(filter bench,$(MAKECMDGOALS)),bench,$(if $(filter test unit-test,$(MAKECMDGOALS)),test,build))
+DEPS_STATUS := $(shell ./tests/tools/check-deps.sh $(DEPS_GOAL) >&2; echo $$?)
+ifneq ($(DEPS_STATUS),0)
+$(error missing dependencies (see above))
+endif
+endif
 
 # ---- framework: libnoffset.a (all of framework/ but the CLI) and the noffset binary ----
 include framework/module.mk

@@ -25,3 +25,7 @@ test: all $(UNIT_TESTS) $(ABI_FIXTURES)
 
 bench: all $(BENCHES)
 	@BUILD=$(BUILD) ./tests/bench/run.sh
+
+# every unit test binary once under valgrind (memcheck, leaks are errors)
+valgrind-test: all $(UNIT_TESTS)
+	@BUILD=$(BUILD) VALGRIND=1 ./tests/run.sh unit

@@ -26,8 +26,15 @@ run_one() { # name command...
     fi
     rm -f "$log"
 }
+# VALGRIND=1: each unit binary under memcheck; NOF_TEST_QUICK tells the tests to use
+# their smaller randomized sizes, which valgrind's 30x slowdown needs.
+vg=""
+if [ -n "${VALGRIND:-}" ]; then
+    vg="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite"
+    export NOF_TEST_QUICK=1
+fi
 for t in $(find "$BUILD/tests/unit" "$BUILD/tests/plugins" -type f -perm -u+x 2>/dev/null | sort); do
-    run_one "unit/$(basename "$t")" "$t"
+    run_one "unit/$(basename "$t")" $vg "$t"
 done
 if [ "${1:-all}" = all ]; then
     for s in $(ls tests/*/*.sh 2>/dev/null | grep -v -e '^tests/tools/' -e '^tests/bench/' | sort); do
