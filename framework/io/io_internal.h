@@ -1,0 +1,123 @@
+/* Helpers shared by the readers and writers of framework/io (not exported further). */
+#ifndef NOF_IO_INTERNAL_H
+#define NOF_IO_INTERNAL_H
+
+#include <stdio.h>
+
+#include "io/io.h"
+
+/* ---- line-oriented text input: '#' starts a comment, blank lines are skipped ---- */
+typedef struct io_lines {
+    const char *path;
+    char *buf;       /* whole file, NUL-terminated */
+    size_t len, pos;
+    int lineno;      /* line number of `line` (1-based) */
+    char *line;      /* current line, comment stripped */
+    char *cur;       /* parse position inside `line` */
+    int keep_hash;   /* 1: '#' is no comment (Gmsh, XML) */
+} io_lines;
+
+/* Reads the whole file.  NOF_EIO with "FILE: cannot open: why" on failure. */
+int io_lines_open(io_lines *L, const char *path, nof_error *err);
+void io_lines_close(io_lines *L);
+/* Next non-empty line into L->line / L->cur; 0 at end of file, 1 otherwise. */
+int io_next_line(io_lines *L);
+/* Like io_next_line, but end of file is an error "FILE:LINE: unexpected end of file,
+ * expected WHAT". */
+int io_need_line(io_lines *L, const char *what, nof_error *err);
+/* Tokens of the current line.  Errors name the file, line and `what`. */
+int io_int(io_lines *L, long *v, const char *what, nof_error *err);
+int io_real(io_lines *L, double *v, const char *what, nof_error *err); /* finite only */
+int io_has_token(io_lines *L);   /* another token on the current line? */
+int io_end_of_line(io_lines *L, nof_error *err); /* error when tokens are left */
+/* "FILE:LINE: ..." for the current line (returns code). */
+int io_fail(io_lines *L, nof_error *err, int code, const char *fmt, ...) NOF_PRINTF(4, 5);
+
+/* ---- atomic output ---- */
+typedef struct io_out {
+    FILE *f;
+    char *tmp;       /* temporary name in the target's directory */
+    char *path;      /* final name */
+} io_out;
+
+int io_out_open(io_out *o, const char *path, nof_error *err);
+/* Closes every file and renames all of them when all were written; otherwise removes
+ * every temporary.  Returns 0 or NOF_EIO. */
+int io_out_commit(io_out *o, int n, nof_error *err);
+void io_out_abort(io_out *o, int n);
+
+/* ---- geometry helpers ---- */
+/* Triangulates a simple polygon (nv >= 3 vertices pts[2*i], possibly non-convex, with
+ * collinear vertices) by exact ear cutting into nv-2 triangles tri[3*k] (indices into
+ * the polygon), oriented like the polygon.  NOF_EGEOM when it is not simple. */
+int io_earcut(const double *pts, int nv, int *tri);
+/* Reserves and fills the split of cell k of m into simplices (vertex indices in
+ * out[(dim+1)*i]); *n is the number of simplices.  Triangles counter-clockwise, tets
+ * positive.  *out is malloc'ed by the callee (caller frees; may be reused with realloc). */
+int io_split_cell(const nof_mesh *m, nof_idx k, nof_idx **out, int *cap, int *n);
+
+/* path with its extension replaced by ext (".ele"); malloc'ed, NULL on failure. */
+char *io_sibling(const char *path, const char *ext);
+/* Extension of path including the dot, or "" */
+const char *io_extension(const char *path);
+int io_file_exists(const char *path);
+
+/* Unique sanitised physical names of the used regions and markers, in the order of
+ * ids (regions) then markers: names[i] for the i-th entry of ids[] / markers[]. */
+typedef struct io_names {
+    int32_t nreg, nbnd;
+    int32_t *reg_id;     /* sorted region ids used by elements and cells */
+    int32_t *bnd_marker; /* sorted markers of written boundary entities */
+    char **reg_name, **bnd_name;
+} io_names;
+
+int io_names_build(const nof_mesh *m, io_names *nm, nof_error *err);
+void io_names_free(io_names *nm);
+int io_names_reg_index(const io_names *nm, int32_t id);     /* -1 if absent */
+int io_names_bnd_index(const io_names *nm, int32_t marker); /* -1 if absent */
+
+/* The elements a writer emits, in this order: boundary entities with a marker (tag =
+ * marker, src = -1), simplices (tag = region, src = t), cells (split into simplices, or
+ * kept whole when keep_quads and the format knows the shape; src = ne + k). */
+enum io_shape { IO_LINE = 1, IO_TRI = 2, IO_QUAD = 3, IO_TET = 4, IO_PRISM = 5 };
+typedef struct io_cells {
+    int32_t n, nbnd;   /* all of them; the first nbnd are boundary entities */
+    int32_t *shape;    /* enum io_shape */
+    nof_idx *off;      /* n + 1 entries into verts */
+    nof_idx *verts;
+    int32_t *tag;
+    int32_t *src;
+} io_cells;
+
+int io_cells_build(const nof_mesh *m, int keep_quads, io_cells *c, const char *path,
+                   nof_error *err);
+void io_cells_free(io_cells *c);
+int io_shape_nverts(int shape);
+/* Checks that every tag is positive (Gmsh physical tags). */
+int io_cells_positive_tags(const io_cells *c, const char *path, nof_error *err);
+
+/* The writers, called by nof_write_mesh with the options resolved. */
+int io_write_msh(const nof_mesh *m, const char *path, int version41,
+                 const nof_write_options *o, nof_error *err);
+int io_write_vtu(const nof_mesh *m, const char *path, const nof_write_options *o,
+                 nof_error *err);
+int io_write_node(const nof_mesh *m, const char *path, const nof_write_options *o,
+                  nof_error *err);
+int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o,
+                 nof_error *err);
+
+/* The mesh readers, called by nof_read_mesh. */
+int io_read_msh(const char *path, nof_mesh **out, nof_error *err);
+int io_read_vtu(const char *path, nof_mesh **out, nof_error *err);
+int io_read_node_mesh(const char *path, nof_mesh **out, nof_error *err);
+
+/* Makes triangles counter-clockwise / tets positive (swapping two vertices); NOF_EGEOM
+ * naming `what` and the element when one is degenerate. */
+int io_orient_elements(nof_mesh *m, const char *path, nof_error *err);
+
+/* 2D PSLG checks of a geometry read from L->path: duplicates, crossings, closedness.
+ * seg_line[j] is the input line of segment j, vert_line[i] of vertex i. */
+int io_validate_pslg(const nof_mesh *m, const char *path, const int *vert_line,
+                     const int *seg_line, nof_error *err);
+
+#endif
