@@ -106,3 +106,8 @@ demo: all
 	@mkdir -p $(BUILD)/demo
 	$(NOFFSET_BIN) run $(DEMO_PIPELINE) -i $(DEMO_GEOMETRY) -o $(BUILD)/demo/trench-igbt.msh --report $(BUILD)/demo/report.json
 	$(NOFFSET_BIN) check $(BUILD)/demo/trench-igbt.msh
+
+# ---- docs/plugins.md is generated from the plugins' own declarations ----
+docs: all
+	@./tests/tools/gen-plugin-docs.sh $(NOFFSET_BIN) > docs/plugins.md.tmp && mv docs/plugins.md.tmp docs/plugins.md
+	@echo "docs/plugins.md regenerated"
