@@ -44,10 +44,13 @@ endif
 include framework/module.mk
 
 # ---- plugins: one folder each, with a three-line module.mk ----
+# A plugin that shares code with another sets <name>_SHARED_SRC (source files of the other
+# folder) before the $(eval $(call nof_plugin,<name>)) line: one copy of the logic, compiled
+# into both shared objects.
 PLUGINS :=
 define nof_plugin
 PLUGINS += $(1)
-$(1)_SRC := $$(filter-out plugins/$(1)/test_%.c,$$(wildcard plugins/$(1)/*.c))
+$(1)_SRC := $$(filter-out plugins/$(1)/test_%.c,$$(wildcard plugins/$(1)/*.c)) $$($(1)_SHARED_SRC)
 $(1)_OBJ := $$(patsubst %.c,$(BUILD)/obj/%.pic.o,$$($(1)_SRC))
 $(BUILD)/plugins/$(1).so: $$($(1)_OBJ)
 	@mkdir -p $$(@D)
