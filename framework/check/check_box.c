@@ -1,0 +1,278 @@
+/* Box-method certificate.
+ *
+ * 2D: the coupling of an edge inside a region is (cot a + cot b) / 2 = |dual| / |e|; its
+ * exact sign is that of -incircle of the two triangles.  At a region boundary the control
+ * volumes are clipped, so each side contributes cot / 2 on its own, with the exact sign
+ * of -in_diametral of its apex.  The kite between an edge and its dual has the area
+ * coupling |e|^2 / 2; summed with signs these kites tile each region exactly, so the sum
+ * of their absolute values equals the region's area iff no kite is negative: that sum is
+ * the control volume a Box-method code integrates, reported against the area.
+ *
+ * 3D: the coupling |dual face| / |e| of edge ij in region R is the sum over R's
+ * tetrahedra of |kl| cot(dihedral at kl) / 6 (kl the opposite edge), evaluated in floating
+ * point (not exact: see docs/check.md); a sum below -1e-10 of its terms' magnitude counts
+ * as negative. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check/check_internal.h"
+#include "predicates/predicates.h"
+
+#define NOMEM(c) nof_error_set((c)->err, NOF_ENOMEM, "check: out of memory")
+
+static int region_index(chk_ctx *c, int32_t reg)
+{
+    nof_check_report *r = c->r;
+    int lo = 0, hi = r->nregions;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (r->regions[mid].region < reg)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < r->nregions && r->regions[lo].region == reg ? lo : -1;
+}
+
+static int cmp_i32(const void *a, const void *b)
+{
+    int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* The table of regions present in the mesh, sorted by id (shared with the quality). */
+static int build_regions(chk_ctx *c)
+{
+    nof_check_report *r = c->r;
+    if (r->regions)
+        return 0;
+    int32_t *ids = malloc(((size_t)c->nt + 1) * sizeof *ids);
+    if (!ids)
+        return NOMEM(c);
+    memcpy(ids, c->treg, (size_t)c->nt * sizeof *ids);
+    qsort(ids, (size_t)c->nt, sizeof *ids, cmp_i32);
+    int n = 0;
+    for (int64_t t = 0; t < c->nt; t++)
+        if (t == 0 || ids[t] != ids[t - 1])
+            ids[n++] = ids[t];
+    r->regions = calloc((size_t)n + 1, sizeof *r->regions);
+    if (!r->regions) {
+        free(ids);
+        return NOMEM(c);
+    }
+    r->nregions = n;
+    for (int k = 0; k < n; k++)
+        r->regions[k].region = ids[k];
+    free(ids);
+    for (int64_t t = 0; t < c->nt; t++) {
+        nof_check_region *g = &r->regions[region_index(c, c->treg[t])];
+        g->elements++;
+        if (c->tsign[t] != 0) {
+            const nof_idx *v = c->tv + t * c->nv;
+            double m;
+            if (c->dim == 2) {
+                const double *a = chk_point(c, v[0]), *b = chk_point(c, v[1]),
+                             *cc = chk_point(c, v[2]);
+                m = 0.5 * ((b[0] - a[0]) * (cc[1] - a[1]) - (b[1] - a[1]) * (cc[0] - a[0]));
+            } else {
+                const double *a = chk_point(c, v[0]);
+                double u[3], w[3], x[3];
+                for (int k = 0; k < 3; k++) {
+                    u[k] = chk_point(c, v[1])[k] - a[k];
+                    w[k] = chk_point(c, v[2])[k] - a[k];
+                    x[k] = chk_point(c, v[3])[k] - a[k];
+                }
+                /* positive tetrahedra have det[u w x] < 0 (orient3d convention) */
+                m = -(u[0] * (w[1] * x[2] - w[2] * x[1]) - u[1] * (w[0] * x[2] - w[2] * x[0]) +
+                      u[2] * (w[0] * x[1] - w[1] * x[0])) / 6.0;
+            }
+            g->measure += m;
+        }
+    }
+    return 0;
+}
+
+int chk_regions(chk_ctx *c) { return build_regions(c); }
+int chk_region_slot(chk_ctx *c, int32_t reg) { return region_index(c, reg); }
+
+/* cot of the angle at p in the triangle (a, b, p) */
+static double cot_at(const double *a, const double *b, const double *p)
+{
+    double u[2] = {a[0] - p[0], a[1] - p[1]}, w[2] = {b[0] - p[0], b[1] - p[1]};
+    return (u[0] * w[0] + u[1] * w[1]) / fabs(u[0] * w[1] - u[1] * w[0]);
+}
+
+static void box2(chk_ctx *c)
+{
+    nof_check_report *r = c->r;
+    double minc = INFINITY;
+    for (int64_t i = 0; i < c->nf; i++) {
+        const chk_facet *f = &c->fc[i];
+        if (f->kind & CHK_FK_NONMANIFOLD)
+            continue;
+        const double *A = chk_point(c, f->v[0]), *B = chk_point(c, f->v[1]);
+        double e2 = (B[0] - A[0]) * (B[0] - A[0]) + (B[1] - A[1]) * (B[1] - A[1]);
+        int sides = f->t[1] >= 0 ? 2 : 1;
+        if (sides == 2 && (c->tsign[f->t[0]] <= 0 || c->tsign[f->t[1]] <= 0))
+            continue;
+        if (sides == 1 && c->tsign[f->t[0]] <= 0)
+            continue;
+        r->box_edges++;
+        if (sides == 2 && !(f->kind & CHK_FK_INTERFACE)) {
+            const nof_idx *tv = c->tv + f->t[0] * 3;
+            const double *p0 = chk_point(c, tv[f->f[0]]);
+            const double *p1 = chk_point(c, c->tv[f->t[1] * 3 + f->f[1]]);
+            double coupling = 0.5 * (cot_at(A, B, p0) + cot_at(A, B, p1));
+            double s = -nof_incircle(chk_point(c, tv[0]), chk_point(c, tv[1]),
+                                     chk_point(c, tv[2]), p1);
+            nof_check_region *g = &r->regions[region_index(c, c->treg[f->t[0]])];
+            g->box_volume += fabs(coupling) * e2 / 2.0;
+            if (s < 0) {
+                r->box_negative_interior++;
+                g->negative_halves++;
+                chk_flag(c, f->t[0], NOF_CHECK_F_BOX);
+                chk_flag(c, f->t[1], NOF_CHECK_F_BOX);
+                coupling = fmin(coupling, -0.0);
+            } else {
+                coupling = fmax(coupling, 0.0);
+            }
+            minc = fmin(minc, coupling);
+            continue;
+        }
+        for (int s = 0; s < sides; s++) {
+            int64_t t = f->t[s];
+            const double *p = chk_point(c, c->tv[t * 3 + f->f[s]]);
+            double half = 0.5 * cot_at(A, B, p);
+            nof_check_region *g = &r->regions[region_index(c, c->treg[t])];
+            g->box_volume += fabs(half) * e2 / 2.0;
+            if (nof_in_diametral(2, A, B, p) > 0) {
+                r->box_negative_halves++;
+                g->negative_halves++;
+                chk_flag(c, t, NOF_CHECK_F_BOX);
+                half = fmin(half, -0.0);
+            } else {
+                half = fmax(half, 0.0);
+            }
+            minc = fmin(minc, half);
+        }
+    }
+    r->box_min_coupling = isfinite(minc) ? minc : NAN;
+    r->box_exact = 1;
+}
+
+typedef struct edge_part {
+    nof_idx a, b;
+    int32_t region;
+    double w, mag;
+    int64_t t;
+} edge_part;
+
+static int cmp_part(const void *x, const void *y)
+{
+    const edge_part *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    if (p->b != q->b)
+        return p->b < q->b ? -1 : 1;
+    if (p->region != q->region)
+        return p->region < q->region ? -1 : 1;
+    return (p->t > q->t) - (p->t < q->t);
+}
+
+static void sub3(const double *p, const double *q, double *d)
+{
+    for (int k = 0; k < 3; k++)
+        d[k] = p[k] - q[k];
+}
+
+static void cross3(const double *u, const double *v, double *w)
+{
+    w[0] = u[1] * v[2] - u[2] * v[1];
+    w[1] = u[2] * v[0] - u[0] * v[2];
+    w[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+static int box3(chk_ctx *c)
+{
+    nof_check_report *r = c->r;
+    static const int E[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
+                                {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+    edge_part *ep = malloc(((size_t)c->nt * 6 + 1) * sizeof *ep);
+    if (!ep)
+        return NOMEM(c);
+    int64_t n = 0;
+    for (int64_t t = 0; t < c->nt; t++) {
+        if (c->tsign[t] <= 0)
+            continue;
+        const nof_idx *v = c->tv + t * 4;
+        double u[3], w[3], x[3], vw[3];
+        sub3(chk_point(c, v[1]), chk_point(c, v[0]), u);
+        sub3(chk_point(c, v[2]), chk_point(c, v[0]), w);
+        sub3(chk_point(c, v[3]), chk_point(c, v[0]), x);
+        cross3(w, x, vw);
+        double vol = fabs(u[0] * vw[0] + u[1] * vw[1] + u[2] * vw[2]) / 6.0;
+        for (int e = 0; e < 6; e++) {
+            const double *pi = chk_point(c, v[E[e][0]]), *pj = chk_point(c, v[E[e][1]]);
+            const double *pk = chk_point(c, v[E[e][2]]), *pl = chk_point(c, v[E[e][3]]);
+            double kl[3], ki[3], kj[3], n1[3], n2[3];
+            sub3(pl, pk, kl);
+            sub3(pi, pk, ki);
+            sub3(pj, pk, kj);
+            cross3(kl, ki, n1);
+            cross3(kl, kj, n2);
+            double dot = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2];
+            edge_part *p = &ep[n++];
+            nof_idx a = v[E[e][0]], b = v[E[e][1]];
+            p->a = a < b ? a : b;
+            p->b = a < b ? b : a;
+            p->region = c->treg[t];
+            p->w = dot / (36.0 * vol);
+            p->mag = fabs(p->w);
+            p->t = t;
+        }
+    }
+    qsort(ep, (size_t)n, sizeof *ep, cmp_part);
+    double minc = INFINITY;
+    for (int64_t i = 0; i < n;) {
+        int64_t j = i;
+        double w = 0.0, mag = 0.0;
+        while (j < n && ep[j].a == ep[i].a && ep[j].b == ep[i].b && ep[j].region == ep[i].region) {
+            w += ep[j].w;
+            mag += ep[j].mag;
+            j++;
+        }
+        const double *A = chk_point(c, ep[i].a), *B = chk_point(c, ep[i].b);
+        double d[3];
+        sub3(B, A, d);
+        double e2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        nof_check_region *g = &r->regions[region_index(c, ep[i].region)];
+        g->box_volume += fabs(w) * e2 / 3.0;
+        r->box_edges++;
+        minc = fmin(minc, w);
+        if (w < -1e-10 * mag) {
+            r->box_negative_interior++;
+            g->negative_halves++;
+            for (int64_t q = i; q < j; q++)
+                chk_flag(c, ep[q].t, NOF_CHECK_F_BOX);
+        }
+        i = j;
+    }
+    free(ep);
+    r->box_min_coupling = isfinite(minc) ? minc : NAN;
+    r->box_exact = 0;
+    return 0;
+}
+
+int chk_box(chk_ctx *c)
+{
+    int rc = build_regions(c);
+    if (rc)
+        return rc;
+    if (c->dim == 2)
+        box2(c);
+    else if ((rc = box3(c)))
+        return rc;
+    c->r->box_ok = c->r->box_negative_interior == 0 && c->r->box_negative_halves == 0;
+    return 0;
+}

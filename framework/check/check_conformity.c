@@ -1,0 +1,392 @@
+/* Conformity: boundary entities of the mesh are mesh facets; every segment (2D) / facet
+ * triangle (3D) of the geometry is a union of mesh edges / faces; every hull or
+ * interface facet lies on the geometry; every element carries the region of the
+ * geometry face it lies in (flood fill between geometry facets, seeded by the region
+ * points).
+ *
+ * The one tolerance: a generator rounds the Steiner points it puts on a segment or
+ * facet, so "on the segment/facet" means within 1e-10 |s| + 64 eps max|coord| of it
+ * (|s| the segment length / the facet's longest edge).  Geometry vertices themselves
+ * must be mesh points with identical coordinates. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check/check_internal.h"
+#include "predicates/predicates.h"
+
+#define NOMEM(c) nof_error_set((c)->err, NOF_ENOMEM, "check: out of memory")
+
+typedef struct pt_key {
+    double x[3];
+    nof_idx i;
+} pt_key;
+
+static int cmp_pt_key(const void *a, const void *b)
+{
+    const pt_key *p = a, *q = b;
+    for (int k = 0; k < 3; k++)
+        if (p->x[k] != q->x[k])
+            return p->x[k] < q->x[k] ? -1 : 1;
+    return (p->i > q->i) - (p->i < q->i);
+}
+
+/* Mesh point with exactly the coordinates x, or NOF_NONE. */
+static nof_idx find_point(const pt_key *keys, int64_t n, int dim, const double *x)
+{
+    pt_key k = {{x[0], x[1], dim == 3 ? x[2] : 0.0}, -1};
+    int64_t lo = 0, hi = n;
+    while (lo < hi) {
+        int64_t mid = lo + (hi - lo) / 2;
+        if (cmp_pt_key(&keys[mid], &k) < 0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    if (lo < n && memcmp(keys[lo].x, k.x, sizeof k.x) == 0)
+        return keys[lo].i;
+    return NOF_NONE;
+}
+
+static void mark_geometry(chk_ctx *c, nof_idx a, nof_idx b, nof_idx d)
+{
+    nof_idx key[3] = {a, b, d};
+    for (int i = 1; i < c->dim; i++)
+        for (int j = i; j > 0 && key[j - 1] > key[j]; j--) {
+            nof_idx s = key[j];
+            key[j] = key[j - 1];
+            key[j - 1] = s;
+        }
+    int64_t f = chk_find_facet(c, key);
+    if (f >= 0)
+        c->fc[f].kind |= CHK_FK_GEOMETRY;
+}
+
+/* 2D: walk the mesh edges from a to b through points on the segment. */
+static int segment_recovered(chk_ctx *c, nof_idx A, nof_idx B, double M)
+{
+    const double *a = chk_point(c, A), *b = chk_point(c, B);
+    double dx = b[0] - a[0], dy = b[1] - a[1], len2 = dx * dx + dy * dy, len = sqrt(len2);
+    double tol = 1e-10 * len + 64.0 * DBL_EPSILON * M;
+    nof_idx v = A;
+    double tv = 0.0;
+    for (int64_t steps = 0; v != B && steps <= c->np; steps++) {
+        nof_idx best = NOF_NONE;
+        double bt = INFINITY;
+        for (int64_t p = c->vstart[v]; p < c->vstart[v + 1]; p++) {
+            const nof_idx *tvv = c->tv + c->vinc[p] * c->nv;
+            for (int k = 0; k < c->nv; k++) {
+                nof_idx w = tvv[k];
+                double t;
+                if (w == B) {
+                    t = 1.0;
+                } else {
+                    const double *x = chk_point(c, w);
+                    double ex = x[0] - a[0], ey = x[1] - a[1];
+                    t = (ex * dx + ey * dy) / len2;
+                    if (!(t > tv && t < 1.0) || fabs(ex * dy - ey * dx) / len > tol)
+                        continue;
+                }
+                if (t > tv && t < bt) {
+                    bt = t;
+                    best = w;
+                }
+            }
+        }
+        if (best == NOF_NONE)
+            return 0;
+        mark_geometry(c, v, best, NOF_NONE);
+        v = best;
+        tv = bt;
+    }
+    return v == B;
+}
+
+typedef struct facet_gather {
+    chk_ctx *c;
+    const double *a, *b, *cc;
+    double n[3], nn, tol;
+    nof_idx *pts;
+    int64_t npts, cap;
+    int rc;
+} facet_gather;
+
+static int gather_visit(void *ctx, nof_idx q)
+{
+    facet_gather *g = ctx;
+    const double *x = chk_point(g->c, q);
+    double e[3] = {x[0] - g->a[0], x[1] - g->a[1], x[2] - g->a[2]};
+    double len = sqrt(g->nn);
+    if (fabs(e[0] * g->n[0] + e[1] * g->n[1] + e[2] * g->n[2]) / len > g->tol)
+        return 0;
+    /* inside the triangle, up to tol: distance to each edge line, in the plane */
+    const double *V[3] = {g->a, g->b, g->cc};
+    for (int k = 0; k < 3; k++) {
+        const double *p = V[k], *r = V[(k + 1) % 3];
+        double u[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+        double w[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+        double cr[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                        u[0] * w[1] - u[1] * w[0]};
+        double side = (cr[0] * g->n[0] + cr[1] * g->n[1] + cr[2] * g->n[2]) / len;
+        double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        if (side < -g->tol * ul)
+            return 0;
+    }
+    if (g->npts == g->cap) {
+        int64_t cap = g->cap ? 2 * g->cap : 64;
+        nof_idx *p = nof_xrealloc_array(g->pts, (size_t)cap, sizeof *p);
+        if (!p)
+            return g->rc = NOF_ENOMEM;
+        g->pts = p;
+        g->cap = cap;
+    }
+    g->pts[g->npts++] = q;
+    return 0;
+}
+
+static int cmp_idx(const void *a, const void *b)
+{
+    nof_idx x = *(const nof_idx *)a, y = *(const nof_idx *)b;
+    return (x > y) - (x < y);
+}
+
+static int in_set(const nof_idx *s, int64_t n, nof_idx v)
+{
+    return bsearch(&v, s, (size_t)n, sizeof *s, cmp_idx) != NULL;
+}
+
+static double tri_area(const double *a, const double *b, const double *cc)
+{
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double v[3] = {cc[0] - a[0], cc[1] - a[1], cc[2] - a[2]};
+    double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                   u[0] * v[1] - u[1] * v[0]};
+    return 0.5 * sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+}
+
+/* 3D: the mesh faces lying in the geometry triangle cover its area. */
+static int facet_recovered(chk_ctx *c, nof_idx A, nof_idx B, nof_idx C, double M,
+                           int64_t *stamp, int64_t id, int *rc)
+{
+    const double *a = chk_point(c, A), *b = chk_point(c, B), *cc = chk_point(c, C);
+    facet_gather g = {.c = c, .a = a, .b = b, .cc = cc};
+    double u[3], v[3], L = 0.0, ctr[3], rad = 0.0;
+    for (int k = 0; k < 3; k++) {
+        u[k] = b[k] - a[k];
+        v[k] = cc[k] - a[k];
+        ctr[k] = (a[k] + b[k] + cc[k]) / 3.0;
+    }
+    g.n[0] = u[1] * v[2] - u[2] * v[1];
+    g.n[1] = u[2] * v[0] - u[0] * v[2];
+    g.n[2] = u[0] * v[1] - u[1] * v[0];
+    g.nn = g.n[0] * g.n[0] + g.n[1] * g.n[1] + g.n[2] * g.n[2];
+    const double *V[3] = {a, b, cc};
+    for (int k = 0; k < 3; k++) {
+        double e = 0.0, d = 0.0;
+        for (int q = 0; q < 3; q++) {
+            double x = V[(k + 1) % 3][q] - V[k][q];
+            e += x * x;
+            d += (V[k][q] - ctr[q]) * (V[k][q] - ctr[q]);
+        }
+        L = fmax(L, sqrt(e));
+        rad = fmax(rad, sqrt(d));
+    }
+    if (!(g.nn > 0))
+        return 0;
+    g.tol = 1e-10 * L + 64.0 * DBL_EPSILON * M;
+    chk_grid_ball(&c->grid, ctr, rad * (1.0 + 1e-9) + 2.0 * g.tol, gather_visit, &g);
+    if (g.rc) {
+        free(g.pts);
+        *rc = NOMEM(c);
+        return 0;
+    }
+    qsort(g.pts, (size_t)g.npts, sizeof *g.pts, cmp_idx);
+    double covered = 0.0;
+    for (int64_t i = 0; i < g.npts; i++) {
+        nof_idx p = g.pts[i];
+        for (int64_t q = c->vstart[p]; q < c->vstart[p + 1]; q++) {
+            int64_t t = c->vinc[q];
+            for (int f = 0; f < 4; f++) {
+                int64_t fi = c->tface[t * 4 + f];
+                const chk_facet *F = &c->fc[fi];
+                if (stamp[fi] == id || !in_set(g.pts, g.npts, F->v[0]) ||
+                    !in_set(g.pts, g.npts, F->v[1]) || !in_set(g.pts, g.npts, F->v[2]))
+                    continue;
+                stamp[fi] = id;
+                c->fc[fi].kind |= CHK_FK_GEOMETRY;
+                covered += tri_area(chk_point(c, F->v[0]), chk_point(c, F->v[1]),
+                                    chk_point(c, F->v[2]));
+            }
+        }
+    }
+    free(g.pts);
+    double area = 0.5 * sqrt(g.nn);
+    return fabs(covered - area) <= 1e-9 * area + 3.0 * L * g.tol;
+}
+
+/* Is the point x in the closed simplex t?  Exact. */
+static int simplex_contains(const chk_ctx *c, int64_t t, const double *x)
+{
+    const nof_idx *v = c->tv + t * c->nv;
+    for (int f = 0; f < c->nv; f++) {
+        const double *P[4];
+        for (int k = 0; k < c->nv; k++)
+            P[k] = k == f ? x : chk_point(c, v[k]);
+        double s = c->dim == 2 ? nof_orient2d(P[0], P[1], P[2])
+                               : nof_orient3d(P[0], P[1], P[2], P[3]);
+        if (s < 0)
+            return 0;
+    }
+    return 1;
+}
+
+static int64_t uf_root(int64_t *p, int64_t x)
+{
+    while (p[x] != x) {
+        p[x] = p[p[x]];
+        x = p[x];
+    }
+    return x;
+}
+
+/* Region ids: components of elements connected across facets that are neither on the
+ * geometry (or, without a geometry, on the mesh's boundary set) nor the hull; each
+ * component must hold exactly the region of the seed inside it. */
+static int check_regions(chk_ctx *c, const nof_mesh *seeds, int barrier_geometry)
+{
+    nof_check_report *r = c->r;
+    int64_t *uf = malloc(((size_t)c->nt + 1) * sizeof *uf);
+    int32_t *creg = malloc(((size_t)c->nt + 1) * sizeof *creg);
+    uint8_t *cset = calloc((size_t)c->nt + 1, 1);
+    if (!uf || !creg || !cset) {
+        free(uf);
+        free(creg);
+        free(cset);
+        return NOMEM(c);
+    }
+    for (int64_t t = 0; t < c->nt; t++)
+        uf[t] = t;
+    for (int64_t i = 0; i < c->nf; i++) {
+        const chk_facet *f = &c->fc[i];
+        if (f->t[1] < 0 || (f->kind & CHK_FK_NONMANIFOLD))
+            continue;
+        if (barrier_geometry ? (f->kind & CHK_FK_GEOMETRY) : (f->kind & CHK_FK_BOUNDARY))
+            continue;
+        int64_t a = uf_root(uf, f->t[0]), b = uf_root(uf, f->t[1]);
+        if (a != b)
+            uf[a < b ? b : a] = a < b ? a : b;
+    }
+    int dim = c->dim, region_seeds = 0;
+    for (nof_idx s = 0; s < seeds->nseeds; s++) {
+        const double *x = seeds->seed_xyz + (size_t)dim * s;
+        int32_t reg = seeds->seed_region[s];
+        region_seeds += reg != NOF_NONE;
+        int64_t found = -1;
+        for (int64_t t = 0; t < c->nt && found < 0; t++) {
+            if (c->tsign[t] <= 0)
+                continue;
+            const nof_idx *v = c->tv + t * c->nv;
+            int out = 0;
+            for (int k = 0; k < dim && !out; k++) {
+                double lo = INFINITY, hi = -INFINITY;
+                for (int q = 0; q < c->nv; q++) {
+                    lo = fmin(lo, chk_point(c, v[q])[k]);
+                    hi = fmax(hi, chk_point(c, v[q])[k]);
+                }
+                out = x[k] < lo || x[k] > hi;
+            }
+            if (!out && simplex_contains(c, t, x))
+                found = t;
+        }
+        if (reg == NOF_NONE) {
+            r->covered_holes += found >= 0;
+            continue;
+        }
+        if (found < 0) {
+            r->uncovered_seeds++;
+            continue;
+        }
+        int64_t root = uf_root(uf, found);
+        if (!cset[root]) {
+            cset[root] = 1;
+            creg[root] = reg;
+        } else if (creg[root] != reg) {
+            cset[root] = 2; /* two regions' seeds in one component: none of them holds */
+        }
+    }
+    if (region_seeds > 0)
+        for (int64_t t = 0; t < c->nt; t++) {
+            int64_t root = uf_root(uf, t);
+            if (cset[root] != 1 || creg[root] != c->treg[t]) {
+                r->wrong_region_elements++; /* counted in simplices (split cells: pieces) */
+                chk_flag(c, t, NOF_CHECK_F_REGION);
+            }
+        }
+    free(uf);
+    free(creg);
+    free(cset);
+    return 0;
+}
+
+int chk_conformity(chk_ctx *c)
+{
+    nof_check_report *r = c->r;
+    const nof_mesh *g = c->o->geometry;
+    int rc = 0;
+    if (g) {
+        int d = c->dim;
+        double M = 0.0;
+        for (nof_idx i = 0; i < g->np * d; i++)
+            M = fmax(M, fabs(g->xyz[i]));
+        pt_key *keys = malloc(((size_t)c->np + 1) * sizeof *keys);
+        int64_t *stamp = malloc(((size_t)c->nf + 1) * sizeof *stamp);
+        if (!keys || !stamp) {
+            free(keys);
+            free(stamp);
+            return NOMEM(c);
+        }
+        int64_t nk = 0;
+        for (nof_idx i = 0; i < c->np; i++)
+            if (c->used[i]) {
+                const double *x = chk_point(c, i);
+                keys[nk].x[0] = x[0];
+                keys[nk].x[1] = x[1];
+                keys[nk].x[2] = d == 3 ? x[2] : 0.0;
+                keys[nk].i = i;
+                nk++;
+            }
+        qsort(keys, (size_t)nk, sizeof *keys, cmp_pt_key);
+        for (int64_t i = 0; i < c->nf; i++)
+            stamp[i] = -1;
+        r->geometry_facets = g->nb;
+        for (nof_idx j = 0; j < g->nb && !rc; j++) {
+            nof_idx v[3] = {NOF_NONE, NOF_NONE, NOF_NONE};
+            int ok = 1;
+            for (int k = 0; k < d; k++) {
+                v[k] = find_point(keys, nk, d, g->xyz + (size_t)d * g->bverts[(size_t)d * j + k]);
+                ok &= v[k] != NOF_NONE;
+            }
+            if (ok)
+                ok = d == 2 ? segment_recovered(c, v[0], v[1], M)
+                            : facet_recovered(c, v[0], v[1], v[2], M, stamp, j, &rc);
+            r->missing_geometry_facets += !ok;
+        }
+        free(keys);
+        free(stamp);
+        if (rc)
+            return rc;
+        for (int64_t i = 0; i < c->nf; i++) {
+            uint8_t k = c->fc[i].kind;
+            if ((k & (CHK_FK_HULL | CHK_FK_INTERFACE)) && !(k & CHK_FK_GEOMETRY))
+                r->hull_off_geometry++;
+        }
+    }
+    const nof_mesh *seeds = g ? g : c->m;
+    if (seeds->nseeds > 0 && (rc = check_regions(c, seeds, g != NULL)))
+        return rc;
+    r->conforming = r->missing_boundary_entities == 0 && r->missing_geometry_facets == 0 &&
+                    r->hull_off_geometry == 0 && r->wrong_region_elements == 0 &&
+                    r->uncovered_seeds == 0 && r->covered_holes == 0;
+    return 0;
+}
