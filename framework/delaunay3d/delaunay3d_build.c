@@ -1,0 +1,610 @@
+/* The 3D Delaunay kernel's life cycle and the unconstrained construction: create/destroy,
+ * Bowyer-Watson insertion in BRIO order, export to and import from nof_mesh, queries. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "delaunay3d/delaunay3d_impl.h"
+#include "mesh/mesh.h"
+#include "predicates/predicates.h"
+
+nof_dt3 *nof_dt3_create(void)
+{
+    nof_dt3 *dt = calloc(1, sizeof *dt);
+    if (!dt)
+        return NULL;
+    dt->free_head = NOF_NONE;
+    dt->hint = NOF_NONE;
+    dt->stamp_cur = 2;
+    dt->rng = 0x853c49e6748fea9bull;
+    return dt;
+}
+
+static void free_tets(nof_dt3 *dt)
+{
+    free(dt->tv);
+    free(dt->tn);
+    free(dt->stamp);
+    free(dt->tflags);
+    free(dt->treg);
+    dt->tv = dt->tn = NULL;
+    dt->stamp = NULL;
+    dt->tflags = NULL;
+    dt->treg = NULL;
+    dt->nslots = dt->cap = 0;
+    dt->free_head = NOF_NONE;
+    dt->nfinite = dt->nghost = 0;
+    dt->has_boundary = 0;
+    dt->hint = NOF_NONE;
+    dt->stamp_cur = 2;
+}
+
+void nof_dt3_destroy(nof_dt3 *dt)
+{
+    if (!dt)
+        return;
+    free_tets(dt);
+    free(dt->xyz);
+    free(dt->vtet);
+    free(dt->cav);
+    free(dt->bf);
+    free(dt->hkey);
+    free(dt->hval);
+    free(dt->hused);
+    free(dt->split);
+    free(dt);
+}
+
+const char *nof_dt3_error(const nof_dt3 *dt) { return dt ? dt->err.msg : "no triangulation"; }
+nof_idx nof_dt3_npoints(const nof_dt3 *dt) { return dt->np; }
+nof_idx nof_dt3_ntets(const nof_dt3 *dt) { return dt->nfinite; }
+nof_idx nof_dt3_tet_slots(const nof_dt3 *dt) { return dt->nslots; }
+
+const double *nof_dt3_point(const nof_dt3 *dt, nof_idx i)
+{
+    return i >= 0 && i < dt->np ? dt3_xyz(dt, i) : NULL;
+}
+
+int nof_dt3_tet(const nof_dt3 *dt, nof_idx t, nof_idx v[4], nof_idx n[4], uint32_t *lockbits)
+{
+    if (t < 0 || t >= dt->nslots || (dt->tflags[t] & DT3_FREE) || dt3_is_ghost(dt, t))
+        return NOF_EINVAL;
+    for (int f = 0; f < 4; f++) {
+        if (v)
+            v[f] = dt->tv[4 * (size_t)t + f];
+        if (n) {
+            nof_idx c = dt->tn[4 * (size_t)t + f];
+            n[f] = c != NOF_NONE && dt3_is_ghost(dt, c >> 2) ? NOF_NONE : c;
+        }
+    }
+    if (lockbits)
+        *lockbits = dt->tflags[t] & DT3_LOCKS;
+    return 0;
+}
+
+static int same_point(const double *a, const double *b)
+{
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+static int collinear(const double *a, const double *b, const double *c)
+{
+    static const int axes[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+    for (int k = 0; k < 3; k++) {
+        int x = axes[k][0], y = axes[k][1];
+        double A[2] = {a[x], a[y]}, B[2] = {b[x], b[y]}, C[2] = {c[x], c[y]};
+        if (nof_orient2d(A, B, C) != 0)
+            return 0;
+    }
+    return 1;
+}
+
+/* The first tetrahedron and its four ghosts, from the first four points of `order` that
+ * span space.  *used receives the positions in order[] of the four points. */
+static int start_triangulation(nof_dt3 *dt, const nof_idx *order, nof_idx n, nof_idx base,
+                               nof_idx used[4])
+{
+    nof_idx k0 = 0, k1 = NOF_NONE, k2 = NOF_NONE, k3 = NOF_NONE;
+    const double *a = dt3_xyz(dt, base + order[k0]);
+    for (nof_idx k = 1; k < n && k1 == NOF_NONE; k++)
+        if (!same_point(a, dt3_xyz(dt, base + order[k])))
+            k1 = k;
+    if (k1 == NOF_NONE)
+        return nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: all points coincide");
+    const double *b = dt3_xyz(dt, base + order[k1]);
+    for (nof_idx k = k1 + 1; k < n && k2 == NOF_NONE; k++)
+        if (!collinear(a, b, dt3_xyz(dt, base + order[k])))
+            k2 = k;
+    if (k2 == NOF_NONE)
+        return nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: all points are collinear");
+    const double *c = dt3_xyz(dt, base + order[k2]);
+    double o = 0;
+    for (nof_idx k = k2 + 1; k < n && k3 == NOF_NONE; k++)
+        if ((o = nof_orient3d(a, b, c, dt3_xyz(dt, base + order[k]))) != 0)
+            k3 = k;
+    if (k3 == NOF_NONE)
+        return nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: all points are coplanar");
+    int rc = dt3_reserve_slots(dt, 5);
+    if (rc)
+        return rc;
+    nof_idx v[4] = {base + order[k0], base + order[k1], base + order[k2], base + order[k3]};
+    if (o < 0) {
+        nof_idx t = v[0];
+        v[0] = v[1];
+        v[1] = t;
+    }
+    nof_idx t0 = dt3_new_slot(dt);
+    memcpy(dt->tv, v, sizeof v);
+    nof_idx slots[5] = {t0};
+    for (int f = 0; f < 4; f++) {
+        /* the ghost over face f: INF in place of v[f], two others swapped so that a point
+         * beyond the face in place of INF makes it positive */
+        nof_idx g = dt3_new_slot(dt);
+        nof_idx *w = dt->tv + 4 * (size_t)g;
+        memcpy(w, v, sizeof v);
+        w[f] = DT3_INF;
+        int i = (f + 1) & 3, j = (f + 2) & 3;
+        nof_idx t = w[i];
+        w[i] = w[j];
+        w[j] = t;
+        slots[f + 1] = g;
+    }
+    static const nof_idx none_key[1][3] = {{0, 0, 0}};
+    static const nof_idx none_out[1] = {NOF_NONE};
+    static const uint32_t none_lock[1] = {0};
+    dt3_link_faces(dt, slots, 5, none_key, none_out, none_lock, 0);
+    for (int i = 0; i < 4; i++)
+        dt->vtet[v[i]] = t0;
+    dt->nfinite = 1;
+    dt->nghost = 4;
+    dt->hint = t0;
+    used[0] = k0;
+    used[1] = k1;
+    used[2] = k2;
+    used[3] = k3;
+    return 0;
+}
+
+/* Bowyer-Watson insertion of point ip; *merged = the vertex it coincides with or ip. */
+static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
+{
+    const double *p = dt3_xyz(dt, ip);
+    nof_idx t;
+    int rc = dt3_walk(dt, p, &t);
+    if (rc)
+        return rc;
+    *merged = ip;
+    if (!dt3_is_ghost(dt, t)) {
+        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        for (int i = 0; i < 4; i++)
+            if (same_point(p, dt3_xyz(dt, v[i]))) {
+                *merged = v[i];
+                return 0;
+            }
+    }
+    dt3_bump_stamp(dt);
+    const uint32_t in = dt->stamp_cur, out = in + 1;
+    dt->ncav = 0;
+    if ((rc = dt3_push_cav(dt, t)))
+        return rc;
+    dt->stamp[t] = in;
+    for (size_t k = 0; k < dt->ncav; k++) {
+        nof_idx c = dt->cav[k];
+        for (int f = 0; f < 4; f++) {
+            nof_idx n = dt->tn[4 * (size_t)c + f] >> 2;
+            uint32_t s = dt->stamp[n];
+            if (s == in || s == out)
+                continue;
+            if (dt3_conflict(dt, n, ip, p)) {
+                dt->stamp[n] = in;
+                if ((rc = dt3_push_cav(dt, n)))
+                    return rc;
+            } else
+                dt->stamp[n] = out;
+        }
+    }
+    dt->nsplit = 0;
+    return dt3_fill_cavity(dt, ip, NULL);
+}
+
+static int has_constraints(const nof_dt3 *dt)
+{
+    if (dt->has_boundary)
+        return 1;
+    for (nof_idx t = 0; t < dt->nslots; t++)
+        if (!(dt->tflags[t] & DT3_FREE) && (dt->tflags[t] & DT3_LOCKS))
+            return 1;
+    return 0;
+}
+
+int nof_dt3_insert_points(nof_dt3 *dt, const double *xyz, nof_idx n, nof_idx *merged)
+{
+    nof_error_clear(&dt->err);
+    if (n < 0 || (n > 0 && !xyz))
+        return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: bad point array");
+    if (n == 0)
+        return 0;
+    if (has_constraints(dt))
+        return nof_error_set(&dt->err, NOF_EINVAL,
+                             "delaunay3d: insert_points needs an unconstrained triangulation "
+                             "(use cdk_insert)");
+    if (n > INT32_MAX - dt->np)
+        return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: too many points");
+    for (nof_idx i = 0; i < 3 * n; i++)
+        if (!(xyz[i] - xyz[i] == 0))
+            return nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: point %d is not finite",
+                                 (int)(i / 3));
+    nof_idx base = dt->np;
+    int rc = dt3_reserve_points(dt, base + n);
+    if (rc)
+        return rc;
+    nof_idx *order = malloc((size_t)n * sizeof *order);
+    if (!order)
+        return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory");
+    if (dt3_brio_order(xyz, n, order)) {
+        free(order);
+        return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory");
+    }
+    memcpy(dt->xyz + 3 * (size_t)base, xyz, 3 * (size_t)n * sizeof *xyz);
+    for (nof_idx i = 0; i < n; i++)
+        dt->vtet[base + i] = NOF_NONE;
+    dt->np = base + n;
+    nof_idx used[4] = {NOF_NONE, NOF_NONE, NOF_NONE, NOF_NONE};
+    if (dt->nfinite == 0 && (rc = start_triangulation(dt, order, n, base, used))) {
+        dt->np = base;
+        free(order);
+        return rc;
+    }
+    /* about 6.7 tetrahedra per point in random sets: reserve once, grow if needed */
+    if (dt3_reserve_slots(dt, dt->nslots + (nof_idx)((double)n * 6.9) + 64)) {
+        nof_error_clear(&dt->err); /* growing on demand is still possible */
+    }
+    for (nof_idx k = 0; k < n && !rc; k++) {
+        nof_idx id = base + order[k], m = id;
+        if (k == used[0] || k == used[1] || k == used[2] || k == used[3])
+            ;
+        else
+            rc = insert_delaunay(dt, id, &m);
+        if (merged)
+            merged[order[k]] = m;
+    }
+    free(order);
+    return rc;
+}
+
+int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
+{
+    nof_error_clear(&dt->err);
+    if (!m || m->dim != 3)
+        return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: to_mesh needs a 3D mesh");
+    if (m->np > dt->np)
+        return nof_error_set(&dt->err, NOF_EINVAL,
+                             "delaunay3d: the mesh has %d points, the triangulation only %d",
+                             (int)m->np, (int)dt->np);
+    if (nof_mesh_reserve(m, dt->np, m->nb, dt->nfinite, m->ncell, m->ncellv))
+        return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for the mesh");
+    for (nof_idx i = m->np; i < dt->np; i++)
+        if (nof_mesh_add_point(m, dt3_xyz(dt, i), NOF_LAYER_NONE, NOF_NONE, NOF_PF_STEINER, NULL))
+            return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for the mesh");
+    /* the stamps are borrowed as the slot -> element map */
+    nof_idx ne = 0;
+    for (nof_idx t = 0; t < dt->nslots; t++)
+        if (!(dt->tflags[t] & DT3_FREE) && !dt3_is_ghost(dt, t))
+            dt->stamp[t] = (uint32_t)ne++;
+        else
+            dt->stamp[t] = UINT32_MAX;
+    m->ne = ne;
+    for (nof_idx t = 0; t < dt->nslots; t++) {
+        uint32_t e = dt->stamp[t];
+        if (e == UINT32_MAX)
+            continue;
+        for (int f = 0; f < 4; f++) {
+            m->elem[4 * (size_t)e + f] = dt->tv[4 * (size_t)t + f];
+            nof_idx c = dt->tn[4 * (size_t)t + f];
+            nof_idx a = NOF_NONE;
+            if (c != NOF_NONE && dt->stamp[c >> 2] != UINT32_MAX)
+                a = (nof_idx)(4 * dt->stamp[c >> 2] + (uint32_t)(c & 3));
+            m->adj[4 * (size_t)e + f] = a;
+        }
+        m->eregion[e] = region >= 0 || !dt->treg ? region : dt->treg[t];
+        m->elock[e] = dt->tflags[t] & DT3_LOCKS;
+    }
+    m->adj_valid = 1;
+    memset(dt->stamp, 0, (size_t)dt->cap * sizeof *dt->stamp);
+    dt->stamp_cur = 2;
+    return 0;
+}
+
+typedef struct face_rec {
+    nof_idx s[3];
+    nof_idx code;
+} face_rec;
+
+static int cmp_face(const void *x, const void *y)
+{
+    const face_rec *a = x, *b = y;
+    for (int i = 0; i < 3; i++)
+        if (a->s[i] != b->s[i])
+            return a->s[i] < b->s[i] ? -1 : 1;
+    return a->code < b->code ? -1 : a->code > b->code;
+}
+
+/* Face adjacency of the slots by sorting all faces by their vertex triples. */
+static int build_adjacency(nof_dt3 *dt)
+{
+    size_t nf = 4 * (size_t)dt->nslots;
+    face_rec *r = malloc((nf ? nf : 1) * sizeof *r);
+    if (!r)
+        return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory");
+    for (size_t c = 0; c < nf; c++) {
+        const nof_idx *v = dt->tv + 4 * (c >> 2);
+        nof_idx w[3];
+        int n = 0;
+        for (int i = 0; i < 4; i++)
+            if (i != (int)(c & 3))
+                w[n++] = v[i];
+        if (w[0] > w[1]) { nof_idx t = w[0]; w[0] = w[1]; w[1] = t; }
+        if (w[1] > w[2]) { nof_idx t = w[1]; w[1] = w[2]; w[2] = t; }
+        if (w[0] > w[1]) { nof_idx t = w[0]; w[0] = w[1]; w[1] = t; }
+        memcpy(r[c].s, w, sizeof w);
+        r[c].code = (nof_idx)c;
+        dt->tn[c] = NOF_NONE;
+    }
+    qsort(r, nf, sizeof *r, cmp_face);
+    int rc = 0;
+    for (size_t i = 0; i < nf;) {
+        size_t j = i + 1;
+        while (j < nf && !memcmp(r[j].s, r[i].s, sizeof r[i].s))
+            j++;
+        if (j - i == 2) {
+            dt->tn[r[i].code] = r[i + 1].code;
+            dt->tn[r[i + 1].code] = r[i].code;
+        } else if (j - i > 2)
+            rc = nof_error_set(&dt->err, NOF_EGEOM,
+                               "delaunay3d: face (%d, %d, %d) is shared by %d tetrahedra",
+                               (int)r[i].s[0], (int)r[i].s[1], (int)r[i].s[2], (int)(j - i));
+        i = j;
+    }
+    free(r);
+    return rc;
+}
+
+int nof_dt3_from_mesh(nof_dt3 *dt, const nof_mesh *m)
+{
+    nof_error_clear(&dt->err);
+    if (!m || m->dim != 3)
+        return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: from_mesh needs a 3D mesh");
+    free_tets(dt);
+    dt->np = 0;
+    int rc = dt3_reserve_points(dt, m->np);
+    if (!rc)
+        rc = dt3_reserve_slots(dt, m->ne + 64);
+    if (rc)
+        return rc;
+    dt->treg = malloc((size_t)dt->cap * sizeof *dt->treg);
+    if (!dt->treg)
+        return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory");
+    memcpy(dt->xyz, m->xyz, 3 * (size_t)m->np * sizeof *dt->xyz);
+    dt->np = m->np;
+    for (nof_idx i = 0; i < m->np; i++)
+        dt->vtet[i] = NOF_NONE;
+    for (nof_idx t = 0; t < m->ne; t++) {
+        const nof_idx *v = m->elem + 4 * (size_t)t;
+        for (int i = 0; i < 4; i++)
+            if (v[i] < 0 || v[i] >= m->np)
+                return nof_error_set(&dt->err, NOF_EINVAL,
+                                     "delaunay3d: tetrahedron %d has a bad vertex %d", (int)t,
+                                     (int)v[i]);
+        if (nof_orient3d(dt3_xyz(dt, v[0]), dt3_xyz(dt, v[1]), dt3_xyz(dt, v[2]),
+                         dt3_xyz(dt, v[3])) <= 0)
+            return nof_error_set(&dt->err, NOF_EGEOM,
+                                 "delaunay3d: tetrahedron %d is not positive", (int)t);
+        memcpy(dt->tv + 4 * (size_t)t, v, 4 * sizeof *v);
+        dt->tflags[t] = (uint8_t)(m->elock[t] & DT3_LOCKS);
+        dt->stamp[t] = 0;
+        dt->treg[t] = m->eregion[t];
+        for (int i = 0; i < 4; i++)
+            dt->vtet[v[i]] = t;
+    }
+    dt->nslots = m->ne;
+    dt->nfinite = m->ne;
+    if (m->adj_valid)
+        memcpy(dt->tn, m->adj, 4 * (size_t)m->ne * sizeof *dt->tn);
+    else if ((rc = build_adjacency(dt)))
+        return rc;
+    for (size_t c = 0; c < 4 * (size_t)m->ne; c++)
+        if (dt->tn[c] == NOF_NONE)
+            dt->has_boundary = 1;
+    dt->hint = m->ne > 0 ? 0 : NOF_NONE;
+    return 0;
+}
+
+/* Containment by exhaustive search, for walks stopped by the boundary of a non-convex
+ * domain. */
+static int locate_scan(nof_dt3 *dt, const double *x, nof_idx *tet)
+{
+    for (nof_idx t = 0; t < dt->nslots; t++) {
+        if ((dt->tflags[t] & DT3_FREE) || dt3_is_ghost(dt, t))
+            continue;
+        int f = 0;
+        while (f < 4 && dt3_orient_sub(dt, t, f, x) >= 0)
+            f++;
+        if (f == 4) {
+            *tet = t;
+            dt->hint = t;
+            return 0;
+        }
+    }
+    return nof_error_set(&dt->err, NOF_EGEOM,
+                         "delaunay3d: point (%g, %g, %g) is outside the triangulation", x[0],
+                         x[1], x[2]);
+}
+
+int nof_dt3_locate(nof_dt3 *dt, const double *x, nof_idx *tet)
+{
+    nof_error_clear(&dt->err);
+    if (dt->nfinite == 0)
+        return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: empty triangulation");
+    nof_idx t;
+    int rc = dt3_walk(dt, x, &t);
+    if (rc == NOF_EALGO || rc == NOF_EINVAL)
+        return rc;
+    if (rc == NOF_EGEOM) {
+        nof_error_clear(&dt->err);
+        return locate_scan(dt, x, tet);
+    }
+    if (dt3_is_ghost(dt, t))
+        return nof_error_set(&dt->err, NOF_EGEOM,
+                             "delaunay3d: point (%g, %g, %g) is outside the convex hull", x[0],
+                             x[1], x[2]);
+    *tet = t;
+    return 0;
+}
+
+/* ---- vertex stars, faces and edges ---- */
+
+/* Visits the slots around vertex a (through faces containing a) until one has vertices b
+ * and c (c = NOF_NONE: edge a-b); *tet receives it or NOF_NONE. */
+static int find_in_star(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, nof_idx *tet)
+{
+    *tet = NOF_NONE;
+    if (a < 0 || a >= dt->np || dt->vtet[a] == NOF_NONE)
+        return 0;
+    dt3_bump_stamp(dt);
+    const uint32_t in = dt->stamp_cur;
+    dt->ncav = 0;
+    nof_idx t0 = dt->vtet[a];
+    int rc = dt3_push_cav(dt, t0);
+    if (rc)
+        return rc;
+    dt->stamp[t0] = in;
+    for (size_t k = 0; k < dt->ncav; k++) {
+        nof_idx t = dt->cav[k];
+        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        int hb = 0, hc = c == NOF_NONE;
+        for (int i = 0; i < 4; i++) {
+            hb |= v[i] == b;
+            hc |= v[i] == c;
+        }
+        if (hb && hc) {
+            *tet = t;
+            break;
+        }
+        for (int f = 0; f < 4; f++) {
+            if (v[f] == a)
+                continue;
+            nof_idx code = dt->tn[4 * (size_t)t + f];
+            if (code == NOF_NONE || dt->stamp[code >> 2] == in)
+                continue;
+            dt->stamp[code >> 2] = in;
+            if ((rc = dt3_push_cav(dt, code >> 2)))
+                return rc;
+        }
+    }
+    dt->ncav = 0;
+    return 0;
+}
+
+int nof_dt3_find_edge(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx *tet)
+{
+    nof_error_clear(&dt->err);
+    return find_in_star(dt, a, b, NOF_NONE, tet);
+}
+
+int nof_dt3_find_face(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, nof_idx *face)
+{
+    nof_error_clear(&dt->err);
+    nof_idx t;
+    *face = NOF_NONE;
+    int rc = find_in_star(dt, a, b, c, &t);
+    if (rc || t == NOF_NONE)
+        return rc;
+    const nof_idx *v = dt->tv + 4 * (size_t)t;
+    for (int f = 0; f < 4; f++)
+        if (v[f] != a && v[f] != b && v[f] != c)
+            *face = 4 * t + f;
+    return 0;
+}
+
+static int set_lock(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, int on)
+{
+    nof_idx face;
+    int rc = nof_dt3_find_face(dt, a, b, c, &face);
+    if (rc)
+        return rc;
+    if (face == NOF_NONE)
+        return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: face (%d, %d, %d) is not in the "
+                             "triangulation", (int)a, (int)b, (int)c);
+    nof_idx codes[2] = {face, dt->tn[face]};
+    for (int i = 0; i < 2; i++) {
+        if (codes[i] == NOF_NONE)
+            continue;
+        uint8_t bit = (uint8_t)(1u << (codes[i] & 3));
+        if (on)
+            dt->tflags[codes[i] >> 2] |= bit;
+        else
+            dt->tflags[codes[i] >> 2] &= (uint8_t)~bit;
+    }
+    return 0;
+}
+
+int nof_dt3_lock_face(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c) { return set_lock(dt, a, b, c, 1); }
+int nof_dt3_unlock_face(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c) { return set_lock(dt, a, b, c, 0); }
+
+/* ---- validation ---- */
+
+int nof_dt3_validate(nof_dt3 *dt, int delaunay, nof_idx *bad)
+{
+    nof_error_clear(&dt->err);
+    nof_idx nbad = 0, nfin = 0, ngh = 0;
+    for (nof_idx t = 0; t < dt->nslots; t++) {
+        if (dt->tflags[t] & DT3_FREE)
+            continue;
+        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        int ghost = dt3_is_ghost(dt, t);
+        ghost ? ngh++ : nfin++;
+        if (!ghost && nof_orient3d(dt3_xyz(dt, v[0]), dt3_xyz(dt, v[1]), dt3_xyz(dt, v[2]),
+                                   dt3_xyz(dt, v[3])) <= 0) {
+            nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: tetrahedron %d is not positive", (int)t);
+            nbad++;
+        }
+        for (int f = 0; f < 4; f++) {
+            nof_idx c = dt->tn[4 * (size_t)t + f];
+            if (c == NOF_NONE)
+                continue;
+            nof_idx u = c >> 2;
+            if (u >= dt->nslots || (dt->tflags[u] & DT3_FREE) || dt->tn[c] != 4 * t + f) {
+                nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: adjacency of %d face %d is not "
+                              "symmetric", (int)t, f);
+                nbad++;
+                continue;
+            }
+            /* the shared face must have the same vertices, and the lock bit on both sides */
+            nof_idx apex = dt->tv[c];
+            int shared = 0;
+            for (int i = 0; i < 4; i++)
+                for (int j = 0; j < 4; j++)
+                    if (i != f && dt->tv[4 * (size_t)u + j] == v[i] &&
+                        dt->tv[4 * (size_t)u + j] != apex)
+                        shared++;
+            if (shared != 3 || (((dt->tflags[t] >> f) ^ (dt->tflags[u] >> (c & 3))) & 1u)) {
+                nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: face %d of %d does not match its "
+                              "neighbour", f, (int)t);
+                nbad++;
+                continue;
+            }
+            if (delaunay && !ghost && !((dt->tflags[t] >> f) & 1u) && t < u &&
+                apex != DT3_INF && dt3_conflict(dt, t, apex, dt3_xyz(dt, apex))) {
+                nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: face %d of %d is not Delaunay",
+                              f, (int)t);
+                nbad++;
+            }
+        }
+    }
+    if (nfin != dt->nfinite || ngh != dt->nghost) {
+        nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: tetrahedron counts are off");
+        nbad++;
+    }
+    if (bad)
+        *bad = nbad;
+    return nbad ? NOF_EGEOM : 0;
+}

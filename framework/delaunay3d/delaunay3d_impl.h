@@ -1,0 +1,96 @@
+/* Private data structure of the 3D Delaunay kernel, shared by the delaunay3d_*.c files.
+ *
+ * Tetrahedra live in slots of four parallel arrays (struct of arrays, 37 bytes a slot):
+ *   tv[4t+i]  vertex i, or DT3_INF for the vertex at infinity;
+ *   tn[4t+f]  the neighbour across face f (opposite vertex f) as 4t'+f', or NOF_NONE on a
+ *             boundary face (only triangulations read from a mesh have those);
+ *   stamp[t]  visit marks of the current operation (O(1) clearing by bumping stamp_cur);
+ *   tflags[t] lock bits 0..3 of the faces, DT3_FREE for a slot on the free list.
+ * A tetrahedron with DT3_INF is a "ghost": its finite face lies on the convex hull and it is
+ * oriented so that putting any point strictly beyond that face in place of DT3_INF gives a
+ * positive tetrahedron.  Every finite tetrahedron is positive.
+ */
+#ifndef NOF_DELAUNAY3D_IMPL_H
+#define NOF_DELAUNAY3D_IMPL_H
+
+#include <stdint.h>
+
+#include "delaunay3d/delaunay3d.h"
+#include "util/error.h"
+
+#define DT3_INF NOF_NONE
+#define DT3_FREE 0x80u
+#define DT3_LOCKS 0x0fu
+
+typedef struct dt3_bface {
+    nof_idx v[4];  /* the new tetrahedron: the cavity tetrahedron with P in place of v[f] */
+    nof_idx out;   /* neighbour code across the face, NOF_NONE on a boundary */
+    int32_t f;     /* face index (P's position) */
+    int32_t region;
+    uint32_t lock; /* lock bit of the face */
+    nof_idx t;     /* the slot it was written to */
+} dt3_bface;
+
+struct nof_dt3 {
+    /* points */
+    double *xyz;
+    nof_idx np, np_cap;
+    nof_idx *vtet;       /* a slot incident to each vertex, NOF_NONE when not a vertex */
+
+    /* tetrahedra */
+    nof_idx *tv, *tn;
+    uint32_t *stamp;
+    uint8_t *tflags;
+    int32_t *treg;       /* region per slot, or NULL (all regions 0) */
+    nof_idx nslots, cap;
+    nof_idx free_head;   /* free slots chained through tn[4t] */
+    nof_idx nfinite, nghost;
+    int32_t has_boundary;/* some face has no neighbour (read from a mesh) */
+    uint32_t stamp_cur;  /* stamp_cur: in the current cavity; stamp_cur+1: tested, outside */
+    nof_idx hint;        /* a live slot to start walks from */
+    uint64_t rng;
+
+    /* scratch of one insertion */
+    nof_idx *cav;
+    size_t ncav, cav_cap;
+    dt3_bface *bf;
+    size_t nbf, bf_cap;
+    uint64_t *hkey;
+    nof_idx *hval;
+    size_t hcap;         /* power of two */
+    size_t *hused;
+    size_t nhused, hused_cap;
+    nof_idx *split;      /* vertex triples of locked faces split by the point */
+    size_t nsplit, split_cap;
+
+    nof_error err;
+};
+
+/* ---- delaunay3d_core.c: shared machinery ---- */
+static inline const double *dt3_xyz(const nof_dt3 *dt, nof_idx v) { return dt->xyz + 3 * (size_t)v; }
+static inline int dt3_is_ghost(const nof_dt3 *dt, nof_idx t)
+{
+    const nof_idx *v = dt->tv + 4 * (size_t)t;
+    return v[0] == DT3_INF || v[1] == DT3_INF || v[2] == DT3_INF || v[3] == DT3_INF;
+}
+int dt3_ghost_pos(const nof_dt3 *dt, nof_idx t);
+int dt3_reserve_slots(nof_dt3 *dt, nof_idx want);
+int dt3_reserve_points(nof_dt3 *dt, nof_idx want);
+nof_idx dt3_new_slot(nof_dt3 *dt);             /* capacity must have been reserved */
+void dt3_free_slot(nof_dt3 *dt, nof_idx t);
+void dt3_bump_stamp(nof_dt3 *dt);
+double dt3_orient_sub(const nof_dt3 *dt, nof_idx t, int f, const double *p);
+int dt3_conflict(const nof_dt3 *dt, nof_idx t, nof_idx ip, const double *p);
+int dt3_point_in_face(const nof_dt3 *dt, nof_idx t, int f, const double *p);
+int dt3_push_cav(nof_dt3 *dt, nof_idx t);
+int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, nof_idx *created);
+int dt3_walk(nof_dt3 *dt, const double *p, nof_idx *tet);
+void dt3_link_faces(nof_dt3 *dt, const nof_idx *newt, int nnew, const nof_idx (*okey)[3],
+                    const nof_idx *oout, const uint32_t *olock, int nout);
+int dt3_add_point(nof_dt3 *dt, const double *x, nof_idx *id);
+
+/* ---- delaunay3d_order.c ---- */
+/* BRIO order of n points: rounds of doubling size, each sorted along a Hilbert curve. */
+int dt3_brio_order(const double *xyz, nof_idx n, nof_idx *order);
+
+#endif

@@ -1,0 +1,149 @@
+/* Insertion order of the 3D Delaunay kernel: biased randomised insertion order (BRIO,
+ * Amenta-Choi-Rote) whose rounds are sorted along a Hilbert curve, so that consecutive
+ * points are close (short walks, cache-friendly) while the randomness bounds the
+ * expected work.  Deterministic: a fixed-seed generator does the shuffling. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "delaunay3d/delaunay3d_impl.h"
+
+#define HILBERT_BITS 21 /* per axis: 63-bit keys */
+
+typedef struct keyed {
+    uint64_t key;
+    nof_idx id;
+} keyed;
+
+static uint64_t splitmix64(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+/* Hilbert index of the integer point x[3] (Skilling's transpose method: undo the
+ * excess work of a Gray-code walk axis by axis, then interleave the bits). */
+static uint64_t hilbert_key(uint32_t x[3])
+{
+    const uint32_t top = 1u << (HILBERT_BITS - 1);
+    for (uint32_t q = top; q > 1; q >>= 1) {
+        uint32_t low = q - 1;
+        for (int i = 0; i < 3; i++) {
+            if (x[i] & q)
+                x[0] ^= low;
+            else {
+                uint32_t t = (x[0] ^ x[i]) & low;
+                x[0] ^= t;
+                x[i] ^= t;
+            }
+        }
+    }
+    x[1] ^= x[0];
+    x[2] ^= x[1];
+    uint32_t t = 0;
+    for (uint32_t q = top; q > 1; q >>= 1)
+        if (x[2] & q)
+            t ^= q - 1;
+    for (int i = 0; i < 3; i++)
+        x[i] ^= t;
+    uint64_t key = 0;
+    for (int b = HILBERT_BITS - 1; b >= 0; b--)
+        for (int i = 0; i < 3; i++)
+            key = (key << 1) | ((x[i] >> b) & 1u);
+    return key;
+}
+
+/* LSD radix sort of keyed records by key (ties keep their order: stable). */
+static int radix_sort(keyed *a, size_t n)
+{
+    if (n < 2)
+        return 0;
+    keyed *tmp = malloc(n * sizeof *tmp);
+    if (!tmp)
+        return NOF_ENOMEM;
+    size_t count[2048];
+    keyed *src = a, *dst = tmp;
+    for (int shift = 0; shift < 63; shift += 11) {
+        memset(count, 0, sizeof count);
+        for (size_t i = 0; i < n; i++)
+            count[(src[i].key >> shift) & 2047u]++;
+        size_t sum = 0;
+        for (int b = 0; b < 2048; b++) {
+            size_t c = count[b];
+            count[b] = sum;
+            sum += c;
+        }
+        for (size_t i = 0; i < n; i++)
+            dst[count[(src[i].key >> shift) & 2047u]++] = src[i];
+        keyed *s = src;
+        src = dst;
+        dst = s;
+    }
+    if (src != a)
+        memcpy(a, src, n * sizeof *a);
+    free(tmp);
+    return 0;
+}
+
+int dt3_brio_order(const double *xyz, nof_idx n, nof_idx *order)
+{
+    if (n <= 0)
+        return 0;
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; k++)
+        lo[k] = hi[k] = xyz[k];
+    for (nof_idx i = 1; i < n; i++)
+        for (int k = 0; k < 3; k++) {
+            double v = xyz[3 * (size_t)i + k];
+            if (v < lo[k])
+                lo[k] = v;
+            if (v > hi[k])
+                hi[k] = v;
+        }
+    double ext = 0;
+    for (int k = 0; k < 3; k++)
+        if (hi[k] - lo[k] > ext)
+            ext = hi[k] - lo[k];
+    double scale = ext > 0 ? ((double)(1u << HILBERT_BITS) - 1) / ext : 0;
+
+    /* shuffle (Fisher-Yates, fixed seed) */
+    for (nof_idx i = 0; i < n; i++)
+        order[i] = i;
+    uint64_t seed = 0x6e6f6666736574ull;
+    for (nof_idx i = n - 1; i > 0; i--) {
+        nof_idx j = (nof_idx)(splitmix64(&seed) % (uint64_t)(i + 1));
+        nof_idx t = order[i];
+        order[i] = order[j];
+        order[j] = t;
+    }
+
+    keyed *rec = malloc((size_t)n * sizeof *rec);
+    if (!rec)
+        return NOF_ENOMEM;
+    /* rounds [0, r0), [r0, 2 r0), ... doubling, the last one the second half */
+    size_t end = (size_t)n;
+    while (end > 0) {
+        size_t start = end > 128 ? end / 2 : 0;
+        size_t m = end - start;
+        for (size_t i = 0; i < m; i++) {
+            nof_idx id = order[start + i];
+            uint32_t q[3];
+            for (int k = 0; k < 3; k++) {
+                double v = (xyz[3 * (size_t)id + k] - lo[k]) * scale;
+                q[k] = v <= 0 ? 0u : (uint32_t)v;
+            }
+            rec[i].key = hilbert_key(q);
+            rec[i].id = id;
+        }
+        if (radix_sort(rec, m)) {
+            free(rec);
+            return NOF_ENOMEM;
+        }
+        for (size_t i = 0; i < m; i++)
+            order[start + i] = rec[i].id;
+        end = start;
+    }
+    free(rec);
+    return 0;
+}
