@@ -21,27 +21,6 @@ static const nof_param_decl boundary_params[] = {
                       .doc = "budget: fail instead of creating more points than this"},
 };
 
-/* hglob of entity j, checked: a non-positive or NaN size is a contradiction. */
-static int entity_hglob(const nof_host *h, nof_stage *st, const nof_mesh *m, nof_idx j,
-                        double *out)
-{
-    const int32_t left = m->bregion[2 * j], right = m->bregion[2 * j + 1];
-    nof_boundary_sizing s;
-    int rc = h->sizing_boundary(st, m->bmarker[j], left, right,
-                                left != NOF_NONE ? left : right, &s);
-    if (rc)
-        return h->fail(st, rc, "2d-boundary: no sizing for boundary marker %d",
-                       (int)m->bmarker[j]);
-    if (!(s.hglob > 0)) {
-        const nof_boundary_info *bi = h->boundary_by_marker(m, m->bmarker[j]);
-        return h->fail(st, NOF_EINVAL,
-                       "2d-boundary: hglob = %g for boundary '%s' (marker %d) must be positive",
-                       s.hglob, bi && bi->name ? bi->name : "?", (int)m->bmarker[j]);
-    }
-    *out = s.hglob;
-    return 0;
-}
-
 static int boundary_run(const nof_host *h, nof_stage *st, nof_mesh *m)
 {
     if (m->dim != 2)
@@ -61,8 +40,8 @@ static int boundary_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     const nof_idx edges_before = m->nb, points_before = m->np;
     boundary_grid g;
     rc = boundary_grid_init(&g, h, st, m, max_points);
-    for (nof_idx j = 0; j < m->nb && rc == 0; j++)
-        rc = entity_hglob(h, st, m, j, &g.cap[j]);
+    if (rc == 0)
+        rc = boundary_grid_load_hglob(&g, "2d-boundary");
     double over_before = 0, ratio_before = 1;
     if (rc == 0)
         boundary_grid_stats(&g, &over_before, &ratio_before);

@@ -122,6 +122,29 @@ int boundary_grid_init(boundary_grid *g, const nof_host *h, nof_stage *st, nof_m
     return 0;
 }
 
+int boundary_grid_load_hglob(boundary_grid *g, const char *who)
+{
+    const nof_host *h = g->h;
+    const nof_mesh *m = g->m;
+    for (nof_idx j = 0; j < m->nb; j++) {
+        const int32_t left = m->bregion[2 * j], right = m->bregion[2 * j + 1];
+        nof_boundary_sizing s;
+        int rc = h->sizing_boundary(g->st, m->bmarker[j], left, right,
+                                    left != NOF_NONE ? left : right, &s);
+        if (rc)
+            return h->fail(g->st, rc, "%s: no sizing for boundary marker %d", who,
+                           (int)m->bmarker[j]);
+        if (!(s.hglob > 0)) {
+            const nof_boundary_info *bi = h->boundary_by_marker(m, m->bmarker[j]);
+            return h->fail(g->st, NOF_EINVAL,
+                           "%s: hglob = %g for boundary '%s' (marker %d) must be positive", who,
+                           s.hglob, bi && bi->name ? bi->name : "?", (int)m->bmarker[j]);
+        }
+        g->cap[j] = s.hglob;
+    }
+    return 0;
+}
+
 void boundary_grid_free(boundary_grid *g)
 {
     for (nof_idx i = 0; i < g->pt_cap; i++)
@@ -163,7 +186,34 @@ int32_t boundary_grid_ccw_region(const nof_mesh *m, nof_idx j, nof_idx v)
     return m->bverts[2 * j] == v ? m->bregion[2 * j] : m->bregion[2 * j + 1];
 }
 
+static int split_params(boundary_grid *g, nof_idx j, int32_t k, const double *ts, nof_idx *last);
+
+int boundary_grid_split_many(boundary_grid *g, nof_idx j, int32_t k, const double *ts,
+                             nof_idx *last)
+{
+    for (int32_t i = 0; i + 1 < k; i++)
+        if (!(ts[i] > 0 && ts[i] < 1) || (i > 0 && !(ts[i] > ts[i - 1])))
+            return g->h->fail(g->st, NOF_EINVAL,
+                              "boundary grid: split parameters must increase inside (0, 1)");
+    return split_params(g, j, k, ts, last);
+}
+
 int boundary_grid_subdivide(boundary_grid *g, nof_idx j, int32_t k, nof_idx *last)
+{
+    return split_params(g, j, k, NULL, last);
+}
+
+int boundary_grid_split_at(boundary_grid *g, nof_idx j, double t, nof_idx *pt)
+{
+    if (!(t > 0 && t < 1))
+        return g->h->fail(g->st, NOF_EINVAL, "boundary grid: split parameter %g outside (0, 1)", t);
+    int rc = split_params(g, j, 2, &t, NULL);
+    if (rc == 0 && pt)
+        *pt = g->m->bverts[2 * j + 1];
+    return rc;
+}
+
+static int split_params(boundary_grid *g, nof_idx j, int32_t k, const double *ts, nof_idx *last)
 {
     nof_mesh *m = g->m;
     const nof_host *h = g->h;
@@ -193,7 +243,7 @@ int boundary_grid_subdivide(boundary_grid *g, nof_idx j, int32_t k, nof_idx *las
     for (int32_t i = 1; i <= k; i++) {
         nof_idx pt = b;
         if (i < k) {
-            const double t = (double)i / (double)k;
+            const double t = ts ? ts[i - 1] : (double)i / (double)k;
             const double x[2] = {xa + t * dx, ya + t * dy};
             rc = h->mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, NOF_PF_BOUNDARY, &pt);
             if (rc)

@@ -41,6 +41,11 @@ int boundary_grid_init(boundary_grid *g, const nof_host *h, nof_stage *st, nof_m
                        int64_t max_points);
 void boundary_grid_free(boundary_grid *g);
 
+/* Sets cap[j] of every entity to its hglob from the host's sizing (the host caps hglob by
+ * the maxedgelength of the regions on both sides); a hglob that is not positive is refused
+ * naming the boundary.  `who` prefixes messages. */
+int boundary_grid_load_hglob(boundary_grid *g, const char *who);
+
 /* Euclidean length of entity j (floating point; for sizes, never for decisions of
  * topology). */
 double boundary_grid_length(const nof_mesh *m, nof_idx j);
@@ -51,6 +56,15 @@ double boundary_grid_allowed(const boundary_grid *g, nof_idx j);
  * Entity j keeps the first piece; the others are appended.  *last (optional) receives the
  * piece that ends at the old second vertex. */
 int boundary_grid_subdivide(boundary_grid *g, nof_idx j, int32_t k, nof_idx *last);
+
+/* Splits entity j at the point a + t (b - a), 0 < t < 1: j keeps a -> new point, the
+ * appended entity goes on to b.  *pt (optional) receives the new point. */
+int boundary_grid_split_at(boundary_grid *g, nof_idx j, double t, nof_idx *pt);
+
+/* Splits entity j at the parameters ts[0] < ... < ts[k-2] in (0, 1) into k pieces
+ * (pieces linked by g->next from j; *last as in boundary_grid_subdivide). */
+int boundary_grid_split_many(boundary_grid *g, nof_idx j, int32_t k, const double *ts,
+                             nof_idx *last);
 
 /* Splits every edge longer than its cap into the fewest equal pieces that fit. */
 int boundary_grid_enforce_caps(boundary_grid *g);

@@ -1,0 +1,181 @@
+/* Test support shared by the unit tests of 2d-boundary, 2d-refine-curvature and 2d-thin:
+ * building small PSLGs, running a plugin on them, and checking the properties every
+ * boundary grid must have (exactly, with the host's predicates).  Header-only: each test
+ * program includes it once. */
+#ifndef NOFFSET_BOUNDARY_TEST_SUPPORT_H
+#define NOFFSET_BOUNDARY_TEST_SUPPORT_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <noffset/noffset.h>
+
+#include "host/host.h"
+#include "mesh/mesh.h"
+
+/* A 2D mesh with the given points (input vertices) and segments
+ * {a, b, marker, left, right}. */
+static nof_mesh *support_pslg(int np, const double (*xy)[2], int ns, const int (*seg)[5])
+{
+    nof_mesh *m = nof_mesh_new(2);
+    if (!m)
+        return NULL;
+    for (int i = 0; i < np; i++)
+        if (nof_mesh_add_point(m, xy[i], NOF_LAYER_NONE, NOF_NONE,
+                               NOF_PF_INPUT | NOF_PF_BOUNDARY, NULL))
+            goto fail;
+    for (int j = 0; j < ns; j++) {
+        const nof_idx v[2] = {seg[j][0], seg[j][1]};
+        if (nof_mesh_add_boundary(m, v, seg[j][2], seg[j][3], seg[j][4],
+                                  NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL))
+            goto fail;
+    }
+    return m;
+fail:
+    nof_mesh_free(m);
+    return NULL;
+}
+
+/* Runs plugin p on m with the given params and sizing JSON.  Returns the plugin's code;
+ * *msg (optional) receives a copy of the stage's error message. */
+static int support_run(const nof_plugin *p, const char *params, const char *sizing, nof_mesh *m,
+                       char *msg, size_t msglen)
+{
+    nof_error err = {0};
+    nof_stage *st = nof_stage_create(p, params, sizing, m, &err);
+    if (!st) {
+        if (msg)
+            snprintf(msg, msglen, "%s", err.msg);
+        return err.code ? err.code : NOF_EINVAL;
+    }
+    int rc = p->run(nof_host_get(), st, m);
+    if (msg)
+        snprintf(msg, msglen, "%s", nof_stage_error(st));
+    nof_stage_destroy(st);
+    return rc;
+}
+
+static double support_len(const nof_mesh *m, nof_idx j)
+{
+    const double *a = m->xyz + 2 * m->bverts[2 * j], *b = m->xyz + 2 * m->bverts[2 * j + 1];
+    return hypot(b[0] - a[0], b[1] - a[1]);
+}
+
+/* Exact: do the closed segments ab and cd share a point other than a common end point? */
+static int support_segments_conflict(const nof_predicates *pr, const double *a, const double *b,
+                                     const double *c, const double *d)
+{
+    const int share_ac = a[0] == c[0] && a[1] == c[1], share_ad = a[0] == d[0] && a[1] == d[1];
+    const int share_bc = b[0] == c[0] && b[1] == c[1], share_bd = b[0] == d[0] && b[1] == d[1];
+    const double o1 = pr->orient2d(a, b, c), o2 = pr->orient2d(a, b, d);
+    const double o3 = pr->orient2d(c, d, a), o4 = pr->orient2d(c, d, b);
+    if (o1 == 0 && o2 == 0) { /* collinear: overlap beyond a shared end point? */
+        const int ax = a[0] != b[0] ? 0 : 1;
+        double lo1 = fmin(a[ax], b[ax]), hi1 = fmax(a[ax], b[ax]);
+        double lo2 = fmin(c[ax], d[ax]), hi2 = fmax(c[ax], d[ax]);
+        double lo = fmax(lo1, lo2), hi = fmin(hi1, hi2);
+        return lo < hi || (lo == hi && !(share_ac || share_ad || share_bc || share_bd));
+    }
+    if ((share_ac || share_ad || share_bc || share_bd))
+        return 0; /* not collinear and sharing an end point: they meet only there */
+    if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+        return 1;
+    /* touching: an end point on the other segment */
+#define ON_SEG(p, q, r) ((r)[0] >= fmin((p)[0], (q)[0]) && (r)[0] <= fmax((p)[0], (q)[0]) && \
+                         (r)[1] >= fmin((p)[1], (q)[1]) && (r)[1] <= fmax((p)[1], (q)[1]))
+    if ((o1 == 0 && ON_SEG(a, b, c)) || (o2 == 0 && ON_SEG(a, b, d)) ||
+        (o3 == 0 && ON_SEG(c, d, a)) || (o4 == 0 && ON_SEG(c, d, b)))
+        return 1;
+#undef ON_SEG
+    return 0;
+}
+
+/* Number of conflicting pairs of boundary entities (crossing, overlapping, a vertex
+ * inside another edge, duplicate point positions used by edges). */
+static long support_pslg_conflicts(const nof_mesh *m)
+{
+    const nof_predicates *pr = nof_host_get()->pred;
+    long bad = 0;
+    for (nof_idx i = 0; i < m->nb; i++) {
+        const double *a = m->xyz + 2 * m->bverts[2 * i], *b = m->xyz + 2 * m->bverts[2 * i + 1];
+        if (a[0] == b[0] && a[1] == b[1])
+            bad++;
+        for (nof_idx j = i + 1; j < m->nb; j++) {
+            const double *c = m->xyz + 2 * m->bverts[2 * j],
+                         *d = m->xyz + 2 * m->bverts[2 * j + 1];
+            if (fmax(c[0], d[0]) < fmin(a[0], b[0]) || fmin(c[0], d[0]) > fmax(a[0], b[0]) ||
+                fmax(c[1], d[1]) < fmin(a[1], b[1]) || fmin(c[1], d[1]) > fmax(a[1], b[1]))
+                continue;
+            if (support_segments_conflict(pr, a, b, c, d))
+                bad++;
+        }
+    }
+    return bad;
+}
+
+/* Largest ratio of the lengths of two boundary edges sharing a vertex. */
+static double support_max_neighbour_ratio(const nof_mesh *m)
+{
+    double *lo = malloc((size_t)m->np * sizeof *lo), *hi = malloc((size_t)m->np * sizeof *hi);
+    for (nof_idx v = 0; v < m->np; v++) {
+        lo[v] = HUGE_VAL;
+        hi[v] = 0;
+    }
+    for (nof_idx j = 0; j < m->nb; j++) {
+        const double l = support_len(m, j);
+        for (int k = 0; k < 2; k++) {
+            const nof_idx v = m->bverts[2 * j + k];
+            lo[v] = fmin(lo[v], l);
+            hi[v] = fmax(hi[v], l);
+        }
+    }
+    double r = 1;
+    for (nof_idx v = 0; v < m->np; v++)
+        if (hi[v] > 0 && lo[v] < HUGE_VAL && hi[v] / lo[v] > r)
+            r = hi[v] / lo[v];
+    free(lo);
+    free(hi);
+    return r;
+}
+
+/* Every point of `before` with NOF_PF_INPUT is in `after` at the same index, same place,
+ * still flagged input.  Returns the number of violations. */
+static long support_inputs_kept(const nof_mesh *before, const nof_mesh *after)
+{
+    long bad = 0;
+    for (nof_idx i = 0; i < before->np; i++) {
+        if (!(before->pflags[i] & NOF_PF_INPUT))
+            continue;
+        if (i >= after->np || !(after->pflags[i] & NOF_PF_INPUT) ||
+            after->xyz[2 * i] != before->xyz[2 * i] ||
+            after->xyz[2 * i + 1] != before->xyz[2 * i + 1])
+            bad++;
+    }
+    return bad;
+}
+
+/* Every point is used by a boundary edge and every edge keeps a marker / region pair
+ * that existed in `before`.  Returns the number of violations. */
+static long support_grid_consistent(const nof_mesh *before, const nof_mesh *after)
+{
+    long bad = 0;
+    char *used = calloc((size_t)after->np + 1, 1);
+    for (nof_idx j = 0; j < after->nb; j++) {
+        used[after->bverts[2 * j]] = used[after->bverts[2 * j + 1]] = 1;
+        int found = 0;
+        for (nof_idx i = 0; i < before->nb && !found; i++)
+            found = before->bmarker[i] == after->bmarker[j] &&
+                    before->bregion[2 * i] == after->bregion[2 * j] &&
+                    before->bregion[2 * i + 1] == after->bregion[2 * j + 1] &&
+                    before->bflags[i] == after->bflags[j];
+        bad += !found;
+    }
+    for (nof_idx v = 0; v < after->np; v++)
+        bad += !used[v];
+    free(used);
+    return bad;
+}
+
+#endif
