@@ -1,0 +1,231 @@
+/* Bulk construction: a biased randomised insertion order (BRIO) whose rounds follow a
+ * Hilbert curve, so each walk starts next to the point it looks for and the expected
+ * work stays O(n log n) even for adversarial input orders.
+ *
+ * Round r holds the points whose index hash has r trailing one bits (probability
+ * 2^-(r+1)); rounds with larger r (smaller, sparser samples) go first.  Inside a round the
+ * points follow the Hilbert curve of a 2^28 x 2^28 grid laid over the bounding box, each
+ * axis scaled on its own so thin layered inputs still spread over the whole curve.  The
+ * order is a pure function of the input, so the triangulation is deterministic.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "delaunay2d/delaunay2d_impl.h"
+#include "predicates/predicates.h"
+#include "util/error.h"
+
+#define HILBERT_BITS 28
+#define BRIO_MAX_ROUND 24
+
+typedef struct sort_item {
+    uint64_t key;
+    nof_idx idx;
+} sort_item;
+
+/* Position of cell (x, y) along the Hilbert curve (branch-free: the bits are random for
+ * random input, so branches would mispredict half the time). */
+static uint64_t hilbert_index(uint32_t x, uint32_t y)
+{
+    const uint32_t mask = (1u << HILBERT_BITS) - 1;
+    uint64_t d = 0;
+    for (int level = HILBERT_BITS - 1; level >= 0; level--) {
+        uint32_t rx = (x >> level) & 1u, ry = (y >> level) & 1u;
+        d = (d << 2) | ((3u * rx) ^ ry);
+        /* rotate the lower bits so the curve stays continuous: reflect when rx && !ry,
+         * transpose when !ry */
+        uint32_t reflect = 0u - (rx & (ry ^ 1u)), transpose = 0u - (ry ^ 1u);
+        x ^= reflect & mask;
+        y ^= reflect & mask;
+        uint32_t t = (x ^ y) & transpose;
+        x ^= t;
+        y ^= t;
+    }
+    return d;
+}
+
+static uint32_t index_hash(uint32_t i)
+{
+    i += 0x9e3779b9u;
+    i = (i ^ (i >> 16)) * 0x85ebca6bu;
+    i = (i ^ (i >> 13)) * 0xc2b2ae35u;
+    return i ^ (i >> 16);
+}
+
+static uint32_t brio_round(uint32_t i)
+{
+    uint32_t h = index_hash(i), r = 0;
+    while ((h & 1u) && r < BRIO_MAX_ROUND) {
+        h >>= 1;
+        r++;
+    }
+    return BRIO_MAX_ROUND - r;
+}
+
+static uint32_t quantize(double x, double lo, double scale)
+{
+    double q = (x - lo) * scale;
+    if (!(q > 0))
+        return 0;
+    const double top = (double)((1u << HILBERT_BITS) - 1);
+    return q >= top ? (uint32_t)top : (uint32_t)q;
+}
+
+/* LSD radix sort of the 64-bit keys, 8 bits per pass; stable, so equal keys keep the
+ * input order.  Passes where every key has the same digit are skipped. */
+static int radix_sort(sort_item *a, size_t n)
+{
+    sort_item *b = nof_xrealloc_array(NULL, n, sizeof *b);
+    if (!b)
+        return NOF_ENOMEM;
+    sort_item *src = a, *dst = b;
+    for (int shift = 0; shift < 64; shift += 8) {
+        size_t count[256] = {0};
+        for (size_t i = 0; i < n; i++)
+            count[(src[i].key >> shift) & 0xffu]++;
+        if (count[(src[0].key >> shift) & 0xffu] == n)
+            continue;
+        size_t pos = 0;
+        for (int d = 0; d < 256; d++) {
+            size_t c = count[d];
+            count[d] = pos;
+            pos += c;
+        }
+        for (size_t i = 0; i < n; i++)
+            dst[count[(src[i].key >> shift) & 0xffu]++] = src[i];
+        sort_item *t = src;
+        src = dst;
+        dst = t;
+    }
+    if (src != a)
+        memcpy(a, src, n * sizeof *a);
+    free(b);
+    return 0;
+}
+
+/* The insertion order of vertices first .. first+n-1. */
+static int brio_order(const nof_dt2 *dt, nof_idx first, nof_idx n, nof_idx *order)
+{
+    const double *xy = dt->xy + 2 * (size_t)first;
+    double lo[2] = {xy[0], xy[1]}, hi[2] = {xy[0], xy[1]};
+    for (nof_idx i = 1; i < n; i++)
+        for (int k = 0; k < 2; k++) {
+            double c = xy[2 * (size_t)i + k];
+            if (c < lo[k])
+                lo[k] = c;
+            if (c > hi[k])
+                hi[k] = c;
+        }
+    double scale[2];
+    for (int k = 0; k < 2; k++)
+        scale[k] = hi[k] > lo[k] ? (double)((1u << HILBERT_BITS) - 1) / (hi[k] - lo[k]) : 0;
+    sort_item *items = nof_xrealloc_array(NULL, (size_t)n, sizeof *items);
+    if (!items)
+        return NOF_ENOMEM;
+    for (nof_idx i = 0; i < n; i++) {
+        uint32_t qx = quantize(xy[2 * (size_t)i], lo[0], scale[0]);
+        uint32_t qy = quantize(xy[2 * (size_t)i + 1], lo[1], scale[1]);
+        items[i].key = ((uint64_t)brio_round((uint32_t)i) << (2 * HILBERT_BITS)) | hilbert_index(qx, qy);
+        items[i].idx = first + i;
+    }
+    int rc = radix_sort(items, (size_t)n);
+    if (rc == 0)
+        for (nof_idx i = 0; i < n; i++)
+            order[i] = items[i].idx;
+    free(items);
+    return rc;
+}
+
+/* Starts an empty triangulation from the first three non-collinear points of the order;
+ * their positions in `order` are set to NOF_NONE.  NOF_EGEOM when all are collinear. */
+static int start_triangulation(nof_dt2 *dt, nof_idx *order, nof_idx n)
+{
+    nof_idx a = order[0], ib = NOF_NONE, ic = NOF_NONE;
+    const double *pa = dt2_xy(dt, a);
+    for (nof_idx i = 1; i < n && ib < 0; i++) {
+        const double *p = dt2_xy(dt, order[i]);
+        if (p[0] != pa[0] || p[1] != pa[1])
+            ib = i;
+    }
+    if (ib < 0)
+        return dt2_fail(dt, NOF_EGEOM, "insert_points: all %d points coincide", (int)n);
+    const double *pb = dt2_xy(dt, order[ib]);
+    double o = 0;
+    for (nof_idx i = ib + 1; i < n && ic < 0; i++) {
+        o = nof_orient2d(pa, pb, dt2_xy(dt, order[i]));
+        if (o != 0)
+            ic = i;
+    }
+    if (ic < 0)
+        return dt2_fail(dt, NOF_EGEOM, "insert_points: all %d points are collinear", (int)n);
+    nof_idx b = order[ib], c = order[ic];
+    if (o > 0)
+        dt2_init_triangle(dt, a, b, c);
+    else
+        dt2_init_triangle(dt, a, c, b);
+    order[0] = order[ib] = order[ic] = NOF_NONE;
+    return 0;
+}
+
+int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_of)
+{
+    if (n < 0 || n > INT32_MAX / 3 - dt->nv)
+        return dt2_fail(dt, NOF_EINVAL, "insert_points: bad number of points %d", (int)n);
+    if (n == 0)
+        return 0;
+    for (nof_idx i = 0; i < n; i++)
+        if (!isfinite(xy[2 * (size_t)i]) || !isfinite(xy[2 * (size_t)i + 1]))
+            return dt2_fail(dt, NOF_EGEOM, "insert_points: point %d (%g, %g) is not finite",
+                            (int)i, xy[2 * (size_t)i], xy[2 * (size_t)i + 1]);
+    if (dt->nt == 0 && n < 3)
+        return dt2_fail(dt, NOF_EGEOM, "insert_points: a triangulation needs three points, got %d",
+                        (int)n);
+    nof_idx first = dt->nv;
+    int rc = dt2_reserve_vertices(dt, first + n);
+    if (rc)
+        return rc;
+    memcpy(dt->xy + 2 * (size_t)first, xy, 2 * sizeof(double) * (size_t)n);
+    for (nof_idx i = 0; i < n; i++)
+        dt->vtri[first + i] = NOF_NONE;
+    nof_idx *order = nof_xrealloc_array(NULL, (size_t)n, sizeof *order);
+    if (!order)
+        return dt2_fail(dt, NOF_ENOMEM, "insert_points: out of memory for %d points", (int)n);
+    rc = brio_order(dt, first, n, order);
+    if (rc) {
+        free(order);
+        return dt2_fail(dt, rc, "insert_points: out of memory sorting %d points", (int)n);
+    }
+    /* Euler: n vertices plus the infinite one give 2n - 2 triangles, infinite included */
+    rc = dt2_reserve_triangles(dt, dt->nt + 2 * (n + 1));
+    if (rc == 0 && dt->nt == 0)
+        rc = start_triangulation(dt, order, n);
+    if (rc) {
+        free(order);
+        return rc;
+    }
+    dt->nv = first + n;
+    nof_idx hint = dt->last;
+    for (nof_idx i = 0; i < n && rc == 0; i++) {
+        nof_idx v = order[i];
+        if (v < 0)
+            continue;
+        int32_t where;
+        nof_idx h = dt2_locate(dt, dt2_xy(dt, v), hint, &where);
+        if (h < 0) {
+            rc = (int)h;
+            break;
+        }
+        nof_dt2_insert_info info;
+        rc = dt2_insert_located(dt, v, h, where, vertex_of ? &info : NULL);
+        if (vertex_of && rc == 0)
+            vertex_of[v - first] = info.vertex; /* itself, or the vertex it duplicates */
+        hint = dt->last;
+    }
+    if (vertex_of && rc == 0) /* the starting triangle's three were not in the loop */
+        for (nof_idx i = 0; i < n; i++)
+            if (dt->vtri[first + i] >= 0)
+                vertex_of[i] = first + i;
+    free(order);
+    return rc;
+}

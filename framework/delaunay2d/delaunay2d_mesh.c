@@ -1,0 +1,284 @@
+/* Region labels (flood fill that stops at locked edges) and the exchange with nof_mesh. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "delaunay2d/delaunay2d_impl.h"
+#include "mesh/mesh.h"
+#include "predicates/predicates.h"
+#include "util/error.h"
+
+static int ensure_labels(nof_dt2 *dt)
+{
+    if (dt->tlabel)
+        return 0;
+    dt->tlabel = calloc((size_t)(dt->tcap > 0 ? dt->tcap : 1), sizeof *dt->tlabel);
+    return dt->tlabel ? 0 : dt2_fail(dt, NOF_ENOMEM, "out of memory for triangle labels");
+}
+
+int32_t dt2_tri_label(const nof_dt2 *dt, nof_idx t) { return dt->tlabel ? dt->tlabel[t] : 0; }
+
+/* Floods `label` from the triangles already on dt->stack (as triangle ids, marked with
+ * stamp) across unlocked edges into unmarked triangles accepted by `same` (old label
+ * equal to `old`, when only_old).  Returns the number labelled. */
+static nof_idx flood(nof_dt2 *dt, uint32_t stamp, int32_t label, int only_old, int32_t old)
+{
+    nof_idx n = 0;
+    while (dt->nstack > 0) {
+        nof_idx t = dt->stack[--dt->nstack];
+        dt->tlabel[t] = label;
+        n++;
+        for (int e = 0; e < 3; e++) {
+            if (dt->hf[3 * t + e] & HF_LOCKED)
+                continue;
+            nof_idx u = dt->tn[3 * t + e] / 3;
+            if (dt->mark[u] == stamp || (only_old && dt->tlabel[u] != old))
+                continue;
+            dt->mark[u] = stamp;
+            if (dt2_stack_push(dt, u))
+                return -1;
+        }
+    }
+    return n;
+}
+
+nof_idx dt2_flood_label(nof_dt2 *dt, nof_idx t, int32_t label)
+{
+    if (t < 0 || t >= dt->nt || ensure_labels(dt))
+        return 0;
+    uint32_t stamp = dt2_new_stamp(dt);
+    if (!stamp)
+        return 0;
+    dt->nstack = 0;
+    dt->mark[t] = stamp;
+    if (dt2_stack_push(dt, t))
+        return 0;
+    nof_idx n = flood(dt, stamp, label, 1, dt->tlabel[t]);
+    dt->nstack = 0;
+    return n < 0 ? 0 : n;
+}
+
+int dt2_label_regions(nof_dt2 *dt, int remove_exterior, const double *seed_xy,
+                      const int32_t *seed_label, nof_idx nseeds, int32_t unset, nof_idx *nunused)
+{
+    if (nunused)
+        *nunused = 0;
+    if (dt->nt == 0)
+        return dt2_fail(dt, NOF_EINVAL, "label_regions: the triangulation is empty");
+    if (ensure_labels(dt))
+        return NOF_ENOMEM;
+    uint32_t stamp = dt2_new_stamp(dt);
+    if (!stamp)
+        return dt2_fail(dt, NOF_ENOMEM, "label_regions: out of memory");
+    dt->nstack = 0;
+    for (nof_idx t = 0; t < dt->nt; t++)
+        if (dt2_tri_is_infinite(dt, t)) {
+            dt->mark[t] = stamp;
+            dt->tlabel[t] = NOF_NONE;
+            if (remove_exterior && dt2_stack_push(dt, t))
+                return NOF_ENOMEM;
+        }
+    if (remove_exterior && flood(dt, stamp, NOF_NONE, 0, 0) < 0)
+        return dt2_fail(dt, NOF_ENOMEM, "label_regions: out of memory");
+    for (nof_idx s = 0; s < nseeds; s++) {
+        int32_t where;
+        nof_idx h = dt2_locate(dt, seed_xy + 2 * s, NOF_NONE, &where);
+        if (h < 0)
+            return (int)h;
+        nof_idx t = h / 3;
+        if (where == NOF_DT2_OUTSIDE || dt->mark[t] == stamp) {
+            if (nunused)
+                (*nunused)++;
+            continue;
+        }
+        dt->mark[t] = stamp;
+        if (dt2_stack_push(dt, t) || flood(dt, stamp, seed_label[s], 0, 0) < 0)
+            return dt2_fail(dt, NOF_ENOMEM, "label_regions: out of memory");
+    }
+    for (nof_idx t = 0; t < dt->nt; t++)
+        if (dt->mark[t] != stamp)
+            dt->tlabel[t] = unset;
+    return 0;
+}
+
+int dt2_import_mesh(const nof_mesh *m, uint32_t flags, nof_dt2 **out, char *msg, size_t msg_cap)
+{
+    *out = NULL;
+    if (msg && msg_cap)
+        msg[0] = 0;
+    if (m->dim != 2) {
+        if (msg && msg_cap)
+            snprintf(msg, msg_cap, "import_mesh: the mesh is %dD, not 2D", (int)m->dim);
+        return NOF_EUNSUP;
+    }
+    nof_dt2 *dt = dt2_create();
+    nof_idx *vof = dt ? nof_xrealloc_array(NULL, (size_t)(m->np > 0 ? m->np : 1), sizeof *vof) : NULL;
+    if (!vof) {
+        if (msg && msg_cap)
+            snprintf(msg, msg_cap, "import_mesh: out of memory");
+        dt2_destroy(dt);
+        return NOF_ENOMEM;
+    }
+    int rc = dt2_insert_points(dt, m->xyz, m->np, vof);
+    for (nof_idx j = 0; j < m->nb && rc == 0; j++) {
+        if ((flags & NOF_DT2_IMPORT_LOCKED_ONLY) && !(m->bflags[j] & NOF_BF_LOCKED))
+            continue;
+        nof_idx a = m->bverts[2 * j], b = m->bverts[2 * j + 1];
+        if (a < 0 || a >= m->np || b < 0 || b >= m->np) {
+            rc = dt2_fail(dt, NOF_EGEOM, "boundary segment %d has a bad vertex", (int)j);
+            break;
+        }
+        if (vof[a] == vof[b]) {
+            rc = dt2_fail(dt, NOF_EGEOM, "boundary segment %d has zero length (points %d, %d)",
+                          (int)j, (int)a, (int)b);
+            break;
+        }
+        rc = dt2_insert_segment(dt, vof[a], vof[b], (int32_t)j);
+        if (rc) {
+            char tmp[sizeof dt->msg];
+            snprintf(tmp, sizeof tmp, "%s", dt->msg);
+            dt2_fail(dt, rc, "boundary segment %d (%g, %g)-(%g, %g): %s", (int)j, m->xyz[2 * a],
+                     m->xyz[2 * a + 1], m->xyz[2 * b], m->xyz[2 * b + 1], tmp);
+        }
+    }
+    free(vof);
+    if (rc) {
+        if (msg && msg_cap)
+            snprintf(msg, msg_cap, "%s", dt->msg);
+        dt2_destroy(dt);
+        return rc;
+    }
+    *out = dt;
+    return 0;
+}
+
+/* Number of entries of the sorted list below x (the compaction of dropped slots). */
+static nof_idx count_below(const nof_idx *sorted, nof_idx n, nof_idx x)
+{
+    nof_idx lo = 0, hi = n;
+    while (lo < hi) {
+        nof_idx mid = lo + (hi - lo) / 2;
+        if (sorted[mid] < x)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+static int exported(const nof_dt2 *dt, nof_idx t)
+{
+    return !dt2_tri_is_infinite(dt, t) && (!dt->tlabel || dt->tlabel[t] != NOF_NONE);
+}
+
+static int export_boundary(const nof_dt2 *dt, nof_mesh *m)
+{
+    nof_idx n = dt2_locked_edges(dt, NULL, NULL, 0), nb_old = m->nb;
+    nof_idx *ab = nof_xrealloc_array(NULL, 2 * (size_t)(n + 1), sizeof *ab);
+    int32_t *info = nof_xrealloc_array(NULL, 4 * (size_t)(n + 1), sizeof *info);
+    int rc = ab && info ? 0 : NOF_ENOMEM;
+    nof_idx k = 0;
+    for (nof_idx h = 0; h < 3 * dt->nt && rc == 0; h++) {
+        if ((dt->hf[h] & (HF_LOCKED | HF_FORWARD)) != (HF_LOCKED | HF_FORWARD))
+            continue;
+        int i = (int)(h % 3);
+        nof_idx t = h / 3, o = dt->tn[h] / 3;
+        int32_t tag = dt->etag[h];
+        ab[2 * k] = dt->tv[3 * t + dt2_next(i)];
+        ab[2 * k + 1] = dt->tv[3 * t + dt2_prev(i)];
+        if (tag >= 0 && tag < nb_old) {
+            info[4 * k] = m->bmarker[tag];
+            info[4 * k + 1] = m->bregion[2 * tag];
+            info[4 * k + 2] = m->bregion[2 * tag + 1];
+            info[4 * k + 3] = (int32_t)m->bflags[tag];
+        } else {
+            info[4 * k] = NOF_NONE;
+            info[4 * k + 1] = exported(dt, t) ? dt2_tri_label(dt, t) : NOF_NONE;
+            info[4 * k + 2] = exported(dt, o) ? dt2_tri_label(dt, o) : NOF_NONE;
+            info[4 * k + 3] = (int32_t)NOF_BF_LOCKED;
+        }
+        k++;
+    }
+    if (rc == 0)
+        rc = nof_mesh_reserve(m, m->np, n, m->ne, m->ncell, m->ncellv);
+    if (rc == 0) {
+        for (nof_idx j = 0; j < n; j++) {
+            m->bverts[2 * j] = ab[2 * j];
+            m->bverts[2 * j + 1] = ab[2 * j + 1];
+            m->bmarker[j] = info[4 * j];
+            m->bregion[2 * j] = info[4 * j + 1];
+            m->bregion[2 * j + 1] = info[4 * j + 2];
+            m->bflags[j] = (uint32_t)info[4 * j + 3];
+        }
+        m->nb = n;
+    }
+    free(ab);
+    free(info);
+    return rc ? dt2_fail(dt, rc, "export_mesh: out of memory") : 0;
+}
+
+int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
+{
+    if (m->dim != 2)
+        return dt2_fail(dt, NOF_EUNSUP, "export_mesh: the mesh is %dD, not 2D", (int)m->dim);
+    /* new kernel vertices become mesh points */
+    nof_idx np_old = m->np;
+    if (dt->nv > np_old) {
+        if (nof_mesh_reserve(m, dt->nv, m->nb, m->ne, m->ncell, m->ncellv))
+            return dt2_fail(dt, NOF_ENOMEM, "export_mesh: out of memory for %d points", (int)dt->nv);
+        for (nof_idx v = np_old; v < dt->nv; v++) {
+            m->xyz[2 * v] = dt->xy[2 * v];
+            m->xyz[2 * v + 1] = dt->xy[2 * v + 1];
+            m->layer[v] = NOF_LAYER_NONE;
+            m->parent[v] = NOF_NONE;
+            m->pflags[v] = NOF_PF_STEINER;
+        }
+        for (nof_idx h = 0; h < 3 * dt->nt; h++)
+            if (dt->hf[h] & HF_LOCKED) {
+                nof_idx v = dt->tv[3 * (h / 3) + dt2_next((int)(h % 3))];
+                if (v >= np_old)
+                    m->pflags[v] |= NOF_PF_BOUNDARY;
+            }
+        m->np = dt->nv;
+    }
+    if ((flags & NOF_DT2_EXPORT_BOUNDARY) && export_boundary(dt, m))
+        return NOF_ENOMEM;
+    /* the dropped slots, ascending: a kept slot t becomes element t - (dropped below t) */
+    nof_idx ndrop = 0;
+    for (nof_idx t = 0; t < dt->nt; t++)
+        ndrop += !exported(dt, t);
+    nof_idx *drop = nof_xrealloc_array(NULL, (size_t)(ndrop + 1), sizeof *drop);
+    if (!drop)
+        return dt2_fail(dt, NOF_ENOMEM, "export_mesh: out of memory");
+    ndrop = 0;
+    for (nof_idx t = 0; t < dt->nt; t++)
+        if (!exported(dt, t))
+            drop[ndrop++] = t;
+    nof_idx ne = dt->nt - ndrop;
+    nof_mesh_clear_elements(m);
+    if (nof_mesh_reserve(m, m->np, m->nb, ne, m->ncell, m->ncellv)) {
+        free(drop);
+        return dt2_fail(dt, NOF_ENOMEM, "export_mesh: out of memory for %d triangles", (int)ne);
+    }
+    nof_idx e = 0;
+    for (nof_idx t = 0; t < dt->nt; t++) {
+        if (!exported(dt, t))
+            continue;
+        uint32_t lock = 0;
+        for (int f = 0; f < 3; f++) {
+            nof_idx h = 3 * t + f;
+            m->elem[3 * e + f] = dt->tv[h];
+            nof_idx n = dt->tn[h], u = n / 3;
+            m->adj[3 * e + f] = exported(dt, u) ? 3 * (u - count_below(drop, ndrop, u)) + n % 3 : NOF_NONE;
+            if (dt->hf[h] & HF_LOCKED)
+                lock |= 1u << f;
+        }
+        m->eregion[e] = dt2_tri_label(dt, t);
+        m->elock[e] = lock;
+        e++;
+    }
+    m->ne = ne;
+    m->adj_valid = 1;
+    free(drop);
+    return 0;
+}
