@@ -394,8 +394,8 @@ static int edge_cmp(const void *x, const void *y)
 }
 
 /* A closed surface uses every polygon edge in at least two facets. */
-static int check_plc_closed(const char *path, const nof_mesh *m, const nof_plc_facets *pf,
-                            long base, nof_error *err)
+static int check_plc_closed(const char *path, const nof_plc_facets *pf, long base,
+                            const geom_lines *gl, nof_error *err)
 {
     size_t ne = (size_t)(pf->nfacets ? pf->poly_off[pf->nfacets] : 0);
     edge_use *e = nof_xrealloc_array(NULL, ne, sizeof *e);
@@ -417,14 +417,13 @@ static int check_plc_closed(const char *path, const nof_mesh *m, const nof_plc_f
             j++;
         if (j - i == 1)
             rc = nof_error_set(err, NOF_EGEOM,
-                               "%s: edge %ld-%ld of facet %ld belongs to no other facet (the "
-                               "surface is not closed)",
-                               path, (long)e[i].a + base, (long)e[i].b + base,
-                               (long)e[i].facet + base);
+                               "%s:%d: edge %ld-%ld of facet %ld belongs to no other facet "
+                               "(the surface is not closed)",
+                               path, gl->ent[pf->tri_off[e[i].facet]], (long)e[i].a + base,
+                               (long)e[i].b + base, (long)e[i].facet + base);
         i = j;
     }
     free(e);
-    (void)m;
     return rc;
 }
 
@@ -629,7 +628,7 @@ int nof_read_geometry_facets(const char *path, nof_mesh **out, cJSON **suggested
         if (m->dim == 2)
             rc = io_validate_pslg(m, path, gl.vert, gl.ent, err);
         else
-            rc = check_plc_closed(path, m, pf, base, err);
+            rc = check_plc_closed(path, pf, base, &gl, err);
         if (rc)
             goto done;
         /* every vertex must be used by the PSLG / PLC */

@@ -17,13 +17,28 @@ static int line_of(const char *text, const char *pos)
     return line;
 }
 
-static int only_keys(const char *path, const cJSON *obj, const char *where,
+/* cJSON keeps no positions: the line of an unknown key is that of its first quoted
+ * occurrence in the text, which is where an unknown key normally is. */
+static int key_line(const char *text, const char *key)
+{
+    size_t n = strlen(key);
+    for (const char *c = strchr(text, '"'); c; c = strchr(c + 1, '"'))
+        if (strncmp(c + 1, key, n) == 0 && c[n + 1] == '"')
+            return line_of(text, c);
+    return 0;
+}
+
+static int only_keys(const char *path, const char *text, const cJSON *obj, const char *where,
                      const char *const *keys, nof_error *err)
 {
     for (const cJSON *it = obj->child; it; it = it->next) {
         int ok = 0;
         for (int k = 0; keys[k]; k++)
             ok |= strcmp(it->string, keys[k]) == 0;
+        int line = ok ? 0 : key_line(text, it->string);
+        if (!ok && line)
+            return nof_error_set(err, NOF_EPARSE, "%s:%d: %s%sunknown key '%s'", path, line,
+                                 where, *where ? ": " : "", it->string);
         if (!ok)
             return nof_error_set(err, NOF_EPARSE, "%s: %s%sunknown key '%s'", path, where,
                                  *where ? ": " : "", it->string);
@@ -59,7 +74,7 @@ static const char *string_member(const cJSON *o, const char *key)
     return cJSON_IsString(v) ? v->valuestring : NULL;
 }
 
-static int load_tables(const char *path, const cJSON *root, nof_mesh *m, nof_error *err)
+static int load_tables(const char *path, const char *text, const cJSON *root, nof_mesh *m, nof_error *err)
 {
     static const char *const top[] = {"units",    "dimension", "regions", "boundaries",
                                       "suggested", "description", NULL};
@@ -68,7 +83,7 @@ static int load_tables(const char *path, const cJSON *root, nof_mesh *m, nof_err
     static const char *const kinds[] = {"unknown", "interface", "contact", "artificial"};
     if (!cJSON_IsObject(root))
         return nof_error_set(err, NOF_EPARSE, "%s: the sidecar is not a JSON object", path);
-    int rc = only_keys(path, root, "", top, err);
+    int rc = only_keys(path, text, root, "", top, err);
     if (rc)
         return rc;
     const cJSON *units = cJSON_GetObjectItemCaseSensitive(root, "units");
@@ -90,7 +105,7 @@ static int load_tables(const char *path, const cJSON *root, nof_mesh *m, nof_err
                                  where);
         if (!cJSON_IsObject(r))
             return nof_error_set(err, NOF_EPARSE, "%s: %s: not an object", path, where);
-        if ((rc = only_keys(path, r, where, rkeys, err)))
+        if ((rc = only_keys(path, text, r, where, rkeys, err)))
             return rc;
         const char *name = string_member(r, "name"), *mat = string_member(r, "material");
         if (!name || !valid_name(name))
@@ -122,7 +137,7 @@ static int load_tables(const char *path, const cJSON *root, nof_mesh *m, nof_err
                                  path, where);
         if (!cJSON_IsObject(b))
             return nof_error_set(err, NOF_EPARSE, "%s: %s: not an object", path, where);
-        if ((rc = only_keys(path, b, where, bkeys, err)))
+        if ((rc = only_keys(path, text, b, where, bkeys, err)))
             return rc;
         const char *name = string_member(b, "name"), *kind = string_member(b, "kind");
         if (!name || !valid_name(name))
@@ -173,7 +188,7 @@ int nof_read_sidecar(const char *json_path, nof_mesh *m, cJSON **suggested, nof_
         rc = nof_error_set(err, NOF_EPARSE, "%s:%d: malformed JSON", json_path,
                            at ? line_of(L.buf, at) : 1);
     } else {
-        rc = load_tables(json_path, root, m, err);
+        rc = load_tables(json_path, L.buf, root, m, err);
         if (rc == 0 && suggested)
             *suggested = cJSON_DetachItemFromObjectCaseSensitive(root, "suggested");
         cJSON_Delete(root);
