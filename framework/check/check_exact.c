@@ -94,12 +94,19 @@ int chk_acc_sign(chk_acc *a)
 
 double chk_acc_value(chk_acc *a)
 {
-    normalize(a);
+    /* digits are non-negative below a signed top digit: convert |sum| and restore the sign */
+    int s = chk_acc_sign(a);
+    chk_acc m = *a;
+    if (s < 0) {
+        for (int k = 0; k < CHK_ACC_BINS; k++)
+            m.bin[k] = -m.bin[k];
+        normalize(&m);
+    }
     double v = 0.0;
     for (int k = CHK_ACC_BINS - 1; k >= 0; k--)
-        if (a->bin[k] != 0)
-            v += ldexp((double)a->bin[k], 32 * k + CHK_ACC_BASE);
-    return v;
+        if (m.bin[k] != 0)
+            v += ldexp((double)m.bin[k], 32 * k + CHK_ACC_BASE);
+    return s < 0 ? -v : v;
 }
 
 void chk_acc_add_cross2(chk_acc *a, const double *p, const double *q, int sign)
