@@ -1,0 +1,341 @@
+/* Unit tests of 2d-thin: the medial-axis mapping on constructed thin layers (straight and
+ * concentric faces sampled differently), partners for points that must stay, the
+ * deviation limit, and refusals of contradictory blocks. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+
+#include <cmocka.h>
+
+#include "../2d-boundary/boundary_test_support.h"
+#include "../2d-boundary/2d-boundary_grid.h"
+#include "2d-thin_match.h"
+
+const nof_plugin *nof_plugin_entry(void);
+
+enum { R_LOWER = 1, R_LAYER = 2, R_UPPER = 3 };
+enum { M_SOURCE = 1, M_TARGET = 2, M_BOTTOM = 3, M_TOP = 4, M_SIDES = 5 };
+
+/* A sandwich over x in [0, w]: lower block below the source face y = fs(x), a thin layer
+ * up to the target face y = ft(x), an upper block above.  The faces are sampled at the
+ * given x values (first 0, last w). */
+typedef double (*face_fn)(double x, double param);
+
+static nof_mesh *sandwich(double w, int ns, const double *xs, face_fn fs, int nt,
+                          const double *xt, face_fn ft, double param)
+{
+    double xy[256][2];
+    int seg[256][5], np = 0, nseg = 0;
+    /* points: source face 0 .. ns-1, target face ns .. ns+nt-1, then four corners */
+    for (int i = 0; i < ns; i++) {
+        xy[np][0] = xs[i];
+        xy[np++][1] = fs(xs[i], param);
+    }
+    for (int i = 0; i < nt; i++) {
+        xy[np][0] = xt[i];
+        xy[np++][1] = ft(xt[i], param);
+    }
+    const int bl = np, br = np + 1, tr = np + 2, tl = np + 3;
+    xy[bl][0] = 0, xy[bl][1] = -0.5;
+    xy[br][0] = w, xy[br][1] = -0.5;
+    xy[tr][0] = w, xy[tr][1] = 0.4;
+    xy[tl][0] = 0, xy[tl][1] = 0.4;
+    np += 4;
+#define SEG(a, b, mk, l, r) (seg[nseg][0] = (a), seg[nseg][1] = (b), seg[nseg][2] = (mk), \
+                             seg[nseg][3] = (l), seg[nseg][4] = (r), nseg++)
+    for (int i = 0; i + 1 < ns; i++) /* left to right: the layer is above (left) */
+        SEG(i, i + 1, M_SOURCE, R_LAYER, R_LOWER);
+    for (int i = 0; i + 1 < nt; i++)
+        SEG(ns + i, ns + i + 1, M_TARGET, R_UPPER, R_LAYER);
+    SEG(bl, br, M_BOTTOM, R_LOWER, NOF_NONE);
+    SEG(br, ns - 1, M_SIDES, R_LOWER, NOF_NONE);
+    SEG(ns - 1, ns + nt - 1, M_SIDES, R_LAYER, NOF_NONE);
+    SEG(ns + nt - 1, tr, M_SIDES, R_UPPER, NOF_NONE);
+    SEG(tr, tl, M_TOP, R_UPPER, NOF_NONE);
+    SEG(tl, ns, M_SIDES, R_UPPER, NOF_NONE);
+    SEG(ns, 0, M_SIDES, R_LAYER, NOF_NONE);
+    SEG(0, bl, M_SIDES, R_LOWER, NOF_NONE);
+#undef SEG
+    nof_mesh *m = support_pslg(np, (const double(*)[2])xy, nseg, (const int(*)[5])seg);
+    assert_non_null(m);
+    assert_int_equal(nof_mesh_add_region(m, R_LOWER, "lower", "Silicon"), 0);
+    assert_int_equal(nof_mesh_add_region(m, R_LAYER, "layer", "Oxide"), 0);
+    assert_int_equal(nof_mesh_add_region(m, R_UPPER, "upper", "PolySilicon"), 0);
+    assert_int_equal(nof_mesh_add_boundary_info(m, M_SOURCE, "source_face", NOF_BK_INTERFACE), 0);
+    assert_int_equal(nof_mesh_add_boundary_info(m, M_TARGET, "target_face", NOF_BK_INTERFACE), 0);
+    assert_int_equal(nof_mesh_add_boundary_info(m, M_BOTTOM, "bottom", NOF_BK_CONTACT), 0);
+    assert_int_equal(nof_mesh_add_boundary_info(m, M_TOP, "top", NOF_BK_CONTACT), 0);
+    assert_int_equal(nof_mesh_add_boundary_info(m, M_SIDES, "sides", NOF_BK_ARTIFICIAL), 0);
+    return m;
+}
+
+static double flat_source(double x, double p) { (void)x, (void)p; return 0; }
+static double flat_target(double x, double p) { (void)x; return p; }
+/* concentric arcs around (1, -R): radius R (source) and R + 0.005 (target) */
+#define ARC_R 5.0
+static double arc_source(double x, double p) { (void)p; return sqrt(ARC_R * ARC_R - (x - 1) * (x - 1)) - ARC_R; }
+static double arc_target(double x, double p)
+{
+    (void)p;
+    const double r = ARC_R + 0.005;
+    return sqrt(r * r - (x - 1) * (x - 1)) - ARC_R;
+}
+
+/* 2d-boundary's job, done with the shared engine: hglob caps and balance. */
+static void discretise(nof_mesh *m, const char *sizing)
+{
+    nof_error err = {0};
+    nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
+    assert_non_null(st);
+    boundary_grid g;
+    assert_int_equal(boundary_grid_init(&g, nof_host_get(), st, m, 1000000), 0);
+    assert_int_equal(boundary_grid_load_hglob(&g, "test"), 0);
+    assert_int_equal(boundary_grid_enforce_caps(&g), 0);
+    assert_int_equal(boundary_grid_balance(&g), 0);
+    assert_int_equal(boundary_grid_finish(&g), 0);
+    boundary_grid_free(&g);
+    nof_stage_destroy(st);
+}
+
+static const char *thin_sizing =
+    "{\"global\": {\"hglob\": 0.05}, \"thinlayer\": [{\"regions\": [\"lower\", \"layer\", "
+    "\"upper\"], \"thickness\": 0.01, \"deviationdist\": 0.001, \"deviationportion\": 0.2, "
+    "\"angle\": 10}]}";
+
+/* For every point of face `from` with the other face within `thickness` and x inside
+ * [x0, x1]: distance from its foot on face `to` to the nearest point of `to`. */
+static double worst_partner_offset(const nof_mesh *m, int from, int to, double x0, double x1)
+{
+    double worst = 0;
+    for (nof_idx p = 0; p < m->np; p++) {
+        int on_from = 0;
+        for (nof_idx j = 0; j < m->nb; j++)
+            on_from |= m->bmarker[j] == from && (m->bverts[2 * j] == p || m->bverts[2 * j + 1] == p);
+        const double *xp = m->xyz + 2 * p;
+        if (!on_from || xp[0] < x0 || xp[0] > x1)
+            continue;
+        double best = HUGE_VAL, foot[2] = {0, 0};
+        for (nof_idx j = 0; j < m->nb; j++) {
+            if (m->bmarker[j] != to)
+                continue;
+            double q[2];
+            thin_closest_on_segment(m->xyz + 2 * m->bverts[2 * j], m->xyz + 2 * m->bverts[2 * j + 1],
+                                    xp, q);
+            const double d = hypot(q[0] - xp[0], q[1] - xp[1]);
+            if (d < best) {
+                best = d;
+                foot[0] = q[0];
+                foot[1] = q[1];
+            }
+        }
+        double nearest = HUGE_VAL;
+        for (nof_idx j = 0; j < m->nb; j++)
+            if (m->bmarker[j] == to)
+                for (int k = 0; k < 2; k++) {
+                    const double *v = m->xyz + 2 * m->bverts[2 * j + k];
+                    nearest = fmin(nearest, hypot(v[0] - foot[0], v[1] - foot[1]));
+                }
+        worst = fmax(worst, nearest);
+    }
+    return worst;
+}
+
+/* Largest distance of a point of mesh a with marker mk from the polyline of marker mk
+ * in mesh b. */
+static double face_distance(const nof_mesh *a, const nof_mesh *b, int mk)
+{
+    double worst = 0;
+    for (nof_idx i = 0; i < a->nb; i++) {
+        if (a->bmarker[i] != mk)
+            continue;
+        for (int k = 0; k < 2; k++) {
+            const double *p = a->xyz + 2 * a->bverts[2 * i + k];
+            double best = HUGE_VAL;
+            for (nof_idx j = 0; j < b->nb; j++) {
+                if (b->bmarker[j] != mk)
+                    continue;
+                double q[2];
+                thin_closest_on_segment(b->xyz + 2 * b->bverts[2 * j], b->xyz + 2 * b->bverts[2 * j + 1],
+                                        p, q);
+                best = fmin(best, hypot(q[0] - p[0], q[1] - p[1]));
+            }
+            worst = fmax(worst, best);
+        }
+    }
+    return worst;
+}
+
+static int count_marker_points(const nof_mesh *m, int mk)
+{
+    char *on = calloc((size_t)m->np, 1);
+    int n = 0;
+    for (nof_idx j = 0; j < m->nb; j++)
+        if (m->bmarker[j] == mk)
+            on[m->bverts[2 * j]] = on[m->bverts[2 * j + 1]] = 1;
+    for (nof_idx p = 0; p < m->np; p++)
+        n += on[p];
+    free(on);
+    return n;
+}
+
+static void test_flat_layer_matches(void **state)
+{
+    (void)state;
+    const double xs[] = {0, 0.3, 0.7, 1.1, 2}, xt[] = {0, 0.45, 0.9, 1.5, 2};
+    nof_mesh *m = sandwich(2, 5, xs, flat_source, 5, xt, flat_target, 0.005);
+    discretise(m, thin_sizing);
+    nof_mesh *before = nof_mesh_clone(m);
+    assert_true(worst_partner_offset(m, M_SOURCE, M_TARGET, 0.01, 1.99) > 1e-3);
+    char msg[1024];
+    assert_int_equal(support_run(nof_plugin_entry(), NULL, thin_sizing, m, msg, sizeof msg), 0);
+    assert_int_equal(support_pslg_conflicts(m), 0);
+    assert_int_equal(support_grid_consistent(before, m), 0);
+    /* every source point has its partner straight above it, and the faces did not move */
+    assert_true(worst_partner_offset(m, M_SOURCE, M_TARGET, 0, 2) < 1e-12);
+    assert_true(worst_partner_offset(m, M_TARGET, M_SOURCE, 0, 2) < 1e-12);
+    assert_int_equal(count_marker_points(m, M_SOURCE), count_marker_points(m, M_TARGET));
+    assert_true(face_distance(m, before, M_TARGET) < 1e-15);
+    assert_true(face_distance(before, m, M_TARGET) < 1e-15);
+    assert_true(support_max_neighbour_ratio(m) <= 2 * (1 + 1e-12));
+    /* the source face is untouched */
+    assert_int_equal(count_marker_points(m, M_SOURCE), count_marker_points(before, M_SOURCE));
+    nof_mesh_free(before);
+    nof_mesh_free(m);
+}
+
+/* With move_input off the target's input vertices stay and get partners on the source. */
+static void test_flat_layer_keeps_inputs(void **state)
+{
+    (void)state;
+    const double xs[] = {0, 0.3, 0.7, 1.1, 2}, xt[] = {0, 0.45, 0.9, 1.5, 2};
+    nof_mesh *m = sandwich(2, 5, xs, flat_source, 5, xt, flat_target, 0.005);
+    discretise(m, thin_sizing);
+    nof_mesh *before = nof_mesh_clone(m);
+    char msg[1024];
+    assert_int_equal(support_run(nof_plugin_entry(), "{\"move_input\": false}", thin_sizing, m,
+                                 msg, sizeof msg),
+                     0);
+    assert_int_equal(support_inputs_kept(before, m), 0);
+    assert_int_equal(support_pslg_conflicts(m), 0);
+    assert_true(worst_partner_offset(m, M_SOURCE, M_TARGET, 0, 2) < 1e-12);
+    assert_true(worst_partner_offset(m, M_TARGET, M_SOURCE, 0, 2) < 1e-12);
+    nof_mesh_free(before);
+    nof_mesh_free(m);
+}
+
+static void test_concentric_arcs(void **state)
+{
+    (void)state;
+    double xs[41], xt[30];
+    for (int i = 0; i <= 40; i++)
+        xs[i] = 2.0 * i / 40;
+    for (int i = 0; i <= 29; i++)
+        xt[i] = 2.0 * i / 29;
+    nof_mesh *m = sandwich(2, 41, xs, arc_source, 30, xt, arc_target, 0);
+    const char *sizing =
+        "{\"global\": {\"hglob\": 0.01}, \"thinlayer\": [{\"regions\": [\"lower\", \"layer\", "
+        "\"upper\"], \"thickness\": 0.01, \"deviationdist\": 0.001, \"deviationportion\": 0.2, "
+        "\"angle\": 10}]}";
+    discretise(m, sizing);
+    nof_mesh *before = nof_mesh_clone(m);
+    char msg[1024];
+    nof_error err = {0};
+    nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
+    assert_non_null(st);
+    assert_int_equal(nof_plugin_entry()->run(nof_host_get(), st, m), 0);
+    const double matched = nof_stage_figure(st, "matched");
+    const double dev = nof_stage_figure(st, "max_deviation");
+    nof_stage_destroy(st);
+    (void)msg;
+    assert_true(matched >= count_marker_points(before, M_SOURCE) - 2);
+    assert_true(dev > 0 && dev <= 0.001);
+    assert_int_equal(support_pslg_conflicts(m), 0);
+    /* partners within a small fraction of the spacing; geometry within deviationdist */
+    assert_true(worst_partner_offset(m, M_SOURCE, M_TARGET, 0.02, 1.98) < 1e-4);
+    assert_true(face_distance(before, m, M_TARGET) <= 0.001);
+    assert_true(face_distance(m, before, M_TARGET) <= 0.001);
+    assert_true(face_distance(m, before, M_SOURCE) < 1e-12);
+    nof_mesh_free(before);
+    nof_mesh_free(m);
+}
+
+/* deviationdist 0 allows no geometry change: the arc's input vertices must stay. */
+static void test_deviation_limit_keeps_bends(void **state)
+{
+    (void)state;
+    double xs[21], xt[15];
+    for (int i = 0; i <= 20; i++)
+        xs[i] = 2.0 * i / 20;
+    for (int i = 0; i <= 14; i++)
+        xt[i] = 2.0 * i / 14;
+    nof_mesh *m = sandwich(2, 21, xs, arc_source, 15, xt, arc_target, 0);
+    const char *sizing =
+        "{\"global\": {\"hglob\": 0.02}, \"thinlayer\": [{\"regions\": [\"lower\", \"layer\", "
+        "\"upper\"], \"thickness\": 0.01, \"deviationdist\": 0, \"deviationportion\": 0.2, "
+        "\"angle\": 10}]}";
+    discretise(m, sizing);
+    nof_mesh *before = nof_mesh_clone(m);
+    char msg[1024];
+    assert_int_equal(support_run(nof_plugin_entry(), NULL, sizing, m, msg, sizeof msg), 0);
+    assert_int_equal(support_inputs_kept(before, m), 0);
+    assert_true(face_distance(before, m, M_TARGET) < 1e-12);
+    assert_int_equal(support_pslg_conflicts(m), 0);
+    nof_mesh_free(before);
+    nof_mesh_free(m);
+}
+
+/* A layer thicker than `thickness` is left alone. */
+static void test_thick_layer_untouched(void **state)
+{
+    (void)state;
+    const double xs[] = {0, 0.3, 0.7, 1.1, 2}, xt[] = {0, 0.45, 0.9, 1.5, 2};
+    nof_mesh *m = sandwich(2, 5, xs, flat_source, 5, xt, flat_target, 0.05);
+    discretise(m, thin_sizing);
+    nof_mesh *before = nof_mesh_clone(m);
+    char msg[1024];
+    assert_int_equal(support_run(nof_plugin_entry(), NULL, thin_sizing, m, msg, sizeof msg), 0);
+    assert_int_equal(m->np, before->np);
+    assert_int_equal(m->nb, before->nb);
+    assert_memory_equal(m->xyz, before->xyz, sizeof(double) * 2 * (size_t)m->np);
+    nof_mesh_free(before);
+    nof_mesh_free(m);
+}
+
+static void test_refusals(void **state)
+{
+    (void)state;
+    const double xs[] = {0, 1, 2}, xt[] = {0, 1, 2};
+    nof_mesh *m = sandwich(2, 3, xs, flat_source, 3, xt, flat_target, 0.005);
+    char msg[1024];
+    /* deviationdist as large as the layer: contradictory */
+    const char *big = "{\"thinlayer\": [{\"regions\": [\"lower\", \"layer\", \"upper\"], "
+                      "\"thickness\": 0.01, \"deviationdist\": 0.02, \"deviationportion\": 0.2, "
+                      "\"angle\": 10}]}";
+    assert_int_equal(support_run(nof_plugin_entry(), NULL, big, m, msg, sizeof msg), NOF_EINVAL);
+    assert_non_null(strstr(msg, "deviationdist"));
+    /* lower and upper share no interface with the roles given */
+    const char *wrong = "{\"thinlayer\": [{\"regions\": [\"lower\", \"upper\", \"layer\"], "
+                        "\"thickness\": 0.01, \"deviationdist\": 0.001, \"deviationportion\": 0.2, "
+                        "\"angle\": 10}]}";
+    assert_int_equal(support_run(nof_plugin_entry(), NULL, wrong, m, msg, sizeof msg), NOF_EINVAL);
+    assert_non_null(strstr(msg, "share no interface"));
+    const char *same = "{\"thinlayer\": [{\"regions\": [\"lower\", \"layer\", \"lower\"], "
+                       "\"thickness\": 0.01, \"deviationdist\": 0.001, \"deviationportion\": 0.2, "
+                       "\"angle\": 10}]}";
+    assert_int_not_equal(support_run(nof_plugin_entry(), NULL, same, m, msg, sizeof msg), 0);
+    assert_int_equal(m->nb, 2 + 2 + 8); /* refused blocks change nothing */
+    nof_mesh_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_flat_layer_matches),
+        cmocka_unit_test(test_flat_layer_keeps_inputs),
+        cmocka_unit_test(test_concentric_arcs),
+        cmocka_unit_test(test_deviation_limit_keeps_bends),
+        cmocka_unit_test(test_thick_layer_untouched),
+        cmocka_unit_test(test_refusals),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
