@@ -168,6 +168,20 @@ static int start_triangulation(nof_dt2 *dt, nof_idx *order, nof_idx n)
     return 0;
 }
 
+/* Vertex v (same coordinates) replaces vertex w in every triangle around w. */
+static void take_over_vertex(nof_dt2 *dt, nof_idx w, nof_idx v)
+{
+    nof_idx t0 = dt->vtri[w], t = t0;
+    do {
+        nof_idx *tv = dt->tv + 3 * (size_t)t;
+        int k = tv[0] == w ? 0 : tv[1] == w ? 1 : 2;
+        tv[k] = v;
+        t = dt->tn[3 * t + dt2_next(k)] / 3;
+    } while (t != t0);
+    dt->vtri[v] = t0;
+    dt->last = t0;
+}
+
 int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_of)
 {
     if (n < 0 || n > INT32_MAX / 3 - dt->nv)
@@ -206,6 +220,7 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
     }
     dt->nv = first + n;
     nof_idx hint = dt->last;
+    nof_idx ndup = 0;
     for (nof_idx i = 0; i < n && rc == 0; i++) {
         nof_idx v = order[i];
         if (v < 0)
@@ -216,16 +231,28 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
             rc = (int)h;
             break;
         }
-        nof_dt2_insert_info info;
-        rc = dt2_insert_located(dt, v, h, where, vertex_of ? &info : NULL);
-        if (vertex_of && rc == 0)
-            vertex_of[v - first] = info.vertex; /* itself, or the vertex it duplicates */
+        if (where == NOF_DT2_ON_VERTEX) {
+            /* of coincident points of this batch the lowest id stays the vertex */
+            nof_idx w = dt->tv[h];
+            if (w >= first && v < w)
+                take_over_vertex(dt, w, v);
+            dt->vtri[w < first || v > w ? v : w] = NOF_NONE;
+            ndup++;
+            continue;
+        }
+        rc = dt2_insert_located(dt, v, h, where, NULL);
         hint = dt->last;
     }
-    if (vertex_of && rc == 0) /* the starting triangle's three were not in the loop */
-        for (nof_idx i = 0; i < n; i++)
-            if (dt->vtri[first + i] >= 0)
-                vertex_of[i] = first + i;
+    if (vertex_of && rc == 0)
+        for (nof_idx i = 0; i < n; i++) {
+            nof_idx v = first + i;
+            vertex_of[i] = v;
+            if (dt->vtri[v] < 0 && ndup > 0) { /* a duplicate: the vertex at its place */
+                int32_t where;
+                nof_idx h = dt2_locate(dt, dt2_xy(dt, v), NOF_NONE, &where);
+                vertex_of[i] = h >= 0 && where == NOF_DT2_ON_VERTEX ? dt->tv[h] : NOF_NONE;
+            }
+        }
     free(order);
     return rc;
 }

@@ -173,6 +173,9 @@ static inline int32_t tag_of(const nof_dt2 *dt, nof_idx h) { return dt->etag ? d
 static nof_idx new_tri(nof_dt2 *dt, nof_idx like)
 {
     nof_idx t = dt->nt++;
+    dt->hf[3 * t] = dt->hf[3 * t + 1] = dt->hf[3 * t + 2] = 0;
+    if (dt->etag)
+        dt->etag[3 * t] = dt->etag[3 * t + 1] = dt->etag[3 * t + 2] = -1;
     if (dt->tlabel)
         dt->tlabel[t] = like >= 0 ? dt->tlabel[like] : 0;
     return t;
