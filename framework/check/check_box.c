@@ -50,7 +50,8 @@ static int build_regions(chk_ctx *c)
     int32_t *ids = malloc(((size_t)c->nt + 1) * sizeof *ids);
     if (!ids)
         return NOMEM(c);
-    memcpy(ids, c->treg, (size_t)c->nt * sizeof *ids);
+    if (c->nt > 0)
+        memcpy(ids, c->treg, (size_t)c->nt * sizeof *ids);
     qsort(ids, (size_t)c->nt, sizeof *ids, cmp_i32);
     int n = 0;
     for (int64_t t = 0; t < c->nt; t++)
