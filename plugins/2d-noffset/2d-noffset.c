@@ -1,0 +1,46 @@
+/* 2d-noffset: layers of stretched quadrilaterals grown from the interfaces into each
+ * region (thesis 3.2, 2D-Noffset with 2D-Terminateline).  The growth is in
+ * 2d-noffset_front.c, node creation in 2d-noffset_image.c, the exact conflict tests in
+ * 2d-noffset_geom.c and the Alternating Digital Tree in 2d-noffset_adt.c. */
+#include <math.h>
+
+#include <noffset/noffset.h>
+
+#include "noffset2d_front.h"
+
+enum { P_PROXIMITY, P_ISOTROPY, P_FACING };
+
+static const nof_param_decl params[] = {
+    [P_PROXIMITY] = {"proximity", NOF_PT_REAL, "", .def = 0.5, .min = 0, .max = 10,
+                     .doc = "a candidate closer than this fraction of its layer thickness to a "
+                            "facing front or boundary stops the front (0: off)"},
+    [P_ISOTROPY] = {"isotropy", NOF_PT_REAL, "", .def = 1.5, .min = 0.01, .max = 1e6,
+                    .doc = "a front edge stops once the layer thickness reaches this multiple "
+                           "of its length (the layer has become isotropic)"},
+    [P_FACING] = {"facing_angle", NOF_PT_REAL, "deg", .def = 120, .min = 90, .max = 180,
+                  .doc = "two fronts face each other (for the proximity test) when their "
+                         "normals differ by more than this angle"},
+};
+
+static int noffset2d_run(const nof_host *h, nof_stage *st, nof_mesh *m)
+{
+    noffset2d_options opt;
+    opt.proximity = h->param_real(st, P_PROXIMITY);
+    opt.isotropy = h->param_real(st, P_ISOTROPY);
+    opt.facing = -cos(h->param_real(st, P_FACING) * M_PI / 180.0);
+    return noffset2d_grow(h, st, m, &opt);
+}
+
+static const nof_plugin plugin = {
+    NOF_PLUGIN_HEADER,
+    .name = "2d-noffset",
+    .version = "1.0",
+    .summary = "normal offsetting: layers of anisotropic quadrilaterals at the interfaces "
+               "(thesis 3.2)",
+    .dims = NOF_DIM_2D,
+    .nparams = NOF_COUNT(params),
+    .params = params,
+    .run = noffset2d_run,
+};
+
+NOF_PLUGIN_DEFINE(plugin)

@@ -1,0 +1,1383 @@
+/* Layer growth of 2D normal offsetting (thesis 3.2), see noffset2d_front.h.
+ *
+ * Per region, the front is the set of directed boundary edges that grow into it (region
+ * on the left), linked into chains along the region's boundary.  One layer at a time:
+ *   1. every front node gets its image (noffset2d_node_images: weights, corner rule);
+ *   2. local tests (Fig. 3.4): a twisted quadrilateral, or one whose top edge would
+ *      invert in the next layer, collapses its two images into one (a triangle);
+ *      2D-Terminateline (Fig. 3.5) merges two quadrilaterals into a pentagon; a top edge
+ *      longer than maxedgelength gets extra points (a pentagon or more); an isotropic
+ *      candidate (thickness >= isotropy * length) is not built;
+ *   3. the global test: each candidate's triangles are tested exactly against every stored
+ *      element triangle and boundary segment whose bounding box overlaps, found in an
+ *      Alternating Digital Tree; a candidate closer than proximity * thickness to a
+ *      facing front or boundary is a near-miss.  A failing candidate stops the front
+ *      locally, the others are committed and their top edges form the next front.
+ * Image points are provisional (negative ids) until their candidate is accepted, so
+ * nothing unused reaches the mesh.  Everything is published at the end, after the
+ * anisotropy-enhancing subdivision of the quadrilaterals (Fig. 3.6).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "noffset2d_adt.h"
+#include "noffset2d_front.h"
+#include "noffset2d_geom.h"
+#include "noffset2d_image.h"
+
+#define TMP(k) (-(nof_idx)(k)-2)
+#define IS_TMP(id) ((id) <= -2)
+#define TMP_INDEX(id) (-(id)-2)
+#define MAXPOLY 24
+#define PENT_ABSORBED (-2) /* vertices of a candidate polygon (a long top edge is cut in <= 16) */
+
+static int reserve(void **p, int32_t *cap, int64_t need, size_t el)
+{
+    if (need <= *cap)
+        return 0;
+    int64_t nc = *cap ? *cap : 16;
+    while (nc < need)
+        nc *= 2;
+    if (nc > INT32_MAX)
+        return NOF_ENOMEM;
+    void *q = realloc(*p, (size_t)nc * el);
+    if (!q)
+        return NOF_ENOMEM;
+    *p = q;
+    *cap = (int32_t)nc;
+    return 0;
+}
+#define RESERVE(arr, cap, need) reserve((void **)&(arr), &(cap), (need), sizeof *(arr))
+
+typedef struct nf_edge {
+    nof_idx a, b;      /* front edge a->b, its region on the left */
+    int32_t level;     /* layers grown below it (0: on the geometry) */
+    int32_t region;
+    double hloc, factor;
+    int32_t subdivide, maxlevel;
+    nof_idx prev, next; /* neighbouring front edges at a and b, NOF_NONE at a chain end */
+    int active;         /* grows in the coming layer */
+} nf_edge;
+
+enum { IT_TRI, IT_SEG, IT_FRONT };
+typedef struct nf_item {
+    int32_t kind;
+    nof_idx v[3];
+    int32_t left, right; /* IT_SEG: regions */
+    double n[2];         /* IT_FRONT: the direction it grows into */
+} nf_item;
+
+typedef struct nf_cell {
+    int32_t off, nv, region, layer, subdiv;
+    int quad; /* (P, Q, Q', P'): lateral edges v0-v3 and v1-v2, subdividable */
+} nf_cell;
+
+typedef struct nf_img {
+    double x[2];   /* position (of the cluster, at a root) */
+    double sum[2];
+    int32_t count;
+    int32_t uf;    /* union-find parent */
+    nof_idx origin;/* the front node it was offset from */
+    int32_t layer;
+} nf_img;
+
+enum { C_QUAD, C_TRI, C_PENT, C_CORNER };
+typedef struct nf_cand {
+    int32_t kind, edge, edge2;
+    int accepted;
+    int32_t level;
+    double h, n[2];
+    int32_t np, ntop, ntri;
+    nof_idx poly[MAXPOLY], top[MAXPOLY], tri[3 * (MAXPOLY - 2)];
+} nf_cand;
+
+typedef struct nf {
+    const nof_host *h;
+    nof_stage *st;
+    nof_mesh *m;
+    const nof_predicates *pr;
+    const noffset2d_options *opt;
+    double *xy;
+    int32_t *layer;
+    nof_idx *parent;
+    nof_idx np, npcap, np0;
+    nf_edge *e;
+    int32_t ne, necap;
+    nf_item *it;
+    int32_t nit, nitcap;
+    noffset2d_adt *adt;
+    nf_cell *c;
+    int32_t nc, nccap;
+    nof_idx *cv;
+    int32_t ncv, ncvcap;
+    nf_img *img;
+    int32_t nimg, nimgcap;
+    nf_cand *cand;
+    int32_t ncand, ncandcap;
+    int32_t *ia, *ib, *pent, *act;
+    double *eh;
+    int32_t scap;
+    /* the region being grown */
+    int32_t region;
+    double maxedge;
+    int32_t terminateline;
+    /* figures */
+    int32_t nrejected, nnearmiss, ncollapse, nterminate, nsplit, ncorner, maxlayer;
+} nf;
+
+static const double *pos(const nf *g, nof_idx id)
+{
+    return IS_TMP(id) ? g->img[TMP_INDEX(id)].x : &g->xy[2 * id];
+}
+
+/* ---------------------------------------------------------------- points, images */
+
+static int add_point(nf *g, const double *x, int32_t layer, nof_idx parent, nof_idx *out)
+{
+    if (g->np == g->npcap) {
+        int32_t cap = g->npcap ? 2 * g->npcap : 64;
+        double *nx = realloc(g->xy, (size_t)cap * 2 * sizeof *nx);
+        if (nx)
+            g->xy = nx;
+        int32_t *nl = realloc(g->layer, (size_t)cap * sizeof *nl);
+        if (nl)
+            g->layer = nl;
+        nof_idx *npar = realloc(g->parent, (size_t)cap * sizeof *npar);
+        if (npar)
+            g->parent = npar;
+        if (!nx || !nl || !npar)
+            return NOF_ENOMEM;
+        g->npcap = cap;
+    }
+    g->xy[2 * g->np] = x[0];
+    g->xy[2 * g->np + 1] = x[1];
+    g->layer[g->np] = layer;
+    g->parent[g->np] = parent;
+    *out = g->np++;
+    return 0;
+}
+
+static int new_img(nf *g, const double *x, nof_idx origin, int32_t layer, int32_t *out)
+{
+    if (RESERVE(g->img, g->nimgcap, g->nimg + 1))
+        return NOF_ENOMEM;
+    nf_img *im = &g->img[g->nimg];
+    im->x[0] = im->sum[0] = x[0];
+    im->x[1] = im->sum[1] = x[1];
+    im->count = 1;
+    im->uf = g->nimg;
+    im->origin = origin;
+    im->layer = layer;
+    *out = g->nimg++;
+    return 0;
+}
+
+static int32_t find(nf *g, int32_t k)
+{
+    while (g->img[k].uf != k) {
+        g->img[k].uf = g->img[g->img[k].uf].uf;
+        k = g->img[k].uf;
+    }
+    return k;
+}
+
+/* merge two image clusters; the lower index is the root, the position the centroid */
+static void unite(nf *g, int32_t a, int32_t b)
+{
+    a = find(g, a);
+    b = find(g, b);
+    if (a == b)
+        return;
+    if (b < a) {
+        int32_t t = a;
+        a = b;
+        b = t;
+    }
+    nf_img *ra = &g->img[a], *rb = &g->img[b];
+    rb->uf = a;
+    ra->sum[0] += rb->sum[0];
+    ra->sum[1] += rb->sum[1];
+    ra->count += rb->count;
+    ra->x[0] = ra->sum[0] / ra->count;
+    ra->x[1] = ra->sum[1] / ra->count;
+}
+
+/* ---------------------------------------------------------------- spatial items */
+
+static void item_box(const nf *g, const nf_item *it, double box[4])
+{
+    int n = it->kind == IT_TRI ? 3 : 2;
+    box[0] = box[2] = pos(g, it->v[0])[0];
+    box[1] = box[3] = pos(g, it->v[0])[1];
+    for (int i = 1; i < n; i++) {
+        const double *x = pos(g, it->v[i]);
+        if (x[0] < box[0]) box[0] = x[0];
+        if (x[1] < box[1]) box[1] = x[1];
+        if (x[0] > box[2]) box[2] = x[0];
+        if (x[1] > box[3]) box[3] = x[1];
+    }
+}
+
+static int add_item(nf *g, const nf_item *it)
+{
+    if (RESERVE(g->it, g->nitcap, g->nit + 1))
+        return NOF_ENOMEM;
+    g->it[g->nit] = *it;
+    double box[4];
+    item_box(g, it, box);
+    if (noffset2d_adt_insert(g->adt, box, g->nit))
+        return NOF_ENOMEM;
+    g->nit++;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- candidate polygons */
+
+static int has(const nof_idx *v, int n, nof_idx x)
+{
+    for (int i = 0; i < n; i++)
+        if (v[i] == x)
+            return 1;
+    return 0;
+}
+
+/* Triangulates the small candidate polygon by ear clipping with exact predicates and
+ * checks that it is simple; 0 when it is not a valid counter-clockwise polygon. */
+static int triangulate_candidate(const nf *g, nf_cand *c)
+{
+    int n = c->np;
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++)
+            if (c->poly[i] == c->poly[j])
+                return 0;
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++) {
+            nof_idx a = c->poly[i], b = c->poly[(i + 1) % n], u = c->poly[j],
+                    v = c->poly[(j + 1) % n];
+            if (noffset2d_seg_seg_conflict(g->pr, pos(g, a), a, pos(g, b), b, pos(g, u), u,
+                                           pos(g, v), v))
+                return 0;
+        }
+    nof_idx ring[MAXPOLY];
+    memcpy(ring, c->poly, (size_t)n * sizeof *ring);
+    c->ntri = 0;
+    while (n >= 3) {
+        int ear = -1;
+        for (int i = 0; i < n && ear < 0; i++) {
+            nof_idx a = ring[(i + n - 1) % n], b = ring[i], d = ring[(i + 1) % n];
+            const double *t[3] = {pos(g, a), pos(g, b), pos(g, d)};
+            if (g->pr->orient2d(t[0], t[1], t[2]) <= 0)
+                continue;
+            int clear = 1;
+            for (int k = 0; k < n && clear; k++) {
+                nof_idx q = ring[k];
+                if (q != a && q != b && q != d &&
+                    noffset2d_point_in_closed_triangle(g->pr, t, pos(g, q)))
+                    clear = 0;
+            }
+            if (clear)
+                ear = i;
+        }
+        if (ear < 0)
+            return 0;
+        c->tri[3 * c->ntri] = ring[(ear + n - 1) % n];
+        c->tri[3 * c->ntri + 1] = ring[ear];
+        c->tri[3 * c->ntri + 2] = ring[(ear + 1) % n];
+        c->ntri++;
+        memmove(&ring[ear], &ring[ear + 1], (size_t)(n - ear - 1) * sizeof *ring);
+        n--;
+        if (n == 2)
+            break;
+    }
+    return 1;
+}
+
+/* ---------------------------------------------------------------- the global test */
+
+typedef struct conflict_ctx {
+    nf *g;
+    const nf_cand *c;
+    const nof_idx *tri; /* the candidate triangle under test */
+    const double *x;    /* near-miss: a point, or a segment x-y */
+    const double *y;
+    double delta;
+} conflict_ctx;
+
+static int visit_exact(void *vctx, int32_t item)
+{
+    conflict_ctx *q = vctx;
+    const nf *g = q->g;
+    const nf_item *it = &g->it[item];
+    const double *t[3] = {pos(g, q->tri[0]), pos(g, q->tri[1]), pos(g, q->tri[2])};
+    if (it->kind == IT_TRI) {
+        const double *u[3] = {pos(g, it->v[0]), pos(g, it->v[1]), pos(g, it->v[2])};
+        return noffset2d_tri_tri_conflict(g->pr, t, q->tri, u, it->v);
+    }
+    if (it->kind == IT_SEG) {
+        const double *s[2] = {pos(g, it->v[0]), pos(g, it->v[1])};
+        return noffset2d_tri_seg_conflict(g->pr, t, q->tri, s, it->v);
+    }
+    return 0; /* front edges are edges of stored triangles */
+}
+
+static int visit_near(void *vctx, int32_t item)
+{
+    conflict_ctx *q = vctx;
+    const nf *g = q->g;
+    const nf_item *it = &g->it[item];
+    double n[2];
+    if (it->kind == IT_TRI)
+        return 0;
+    if (has(q->c->poly, q->c->np, it->v[0]) || has(q->c->poly, q->c->np, it->v[1]))
+        return 0;
+    const double *a = pos(g, it->v[0]), *b = pos(g, it->v[1]);
+    if (it->kind == IT_SEG) {
+        /* the side of the boundary that faces the region being grown */
+        if (it->left == g->region)
+            noffset2d_left_normal(a, b, n);
+        else if (it->right == g->region)
+            noffset2d_left_normal(b, a, n);
+        else
+            return 0;
+    } else {
+        n[0] = it->n[0];
+        n[1] = it->n[1];
+    }
+    if (n[0] * q->c->n[0] + n[1] * q->c->n[1] > -g->opt->facing)
+        return 0;
+    double d = q->y ? noffset2d_seg_seg_dist(q->x, q->y, a, b)
+                    : noffset2d_point_seg_dist(q->x, a, b);
+    return d < q->delta;
+}
+
+static void box_of(const double *const *x, int n, double grow, double box[4])
+{
+    box[0] = box[2] = x[0][0];
+    box[1] = box[3] = x[0][1];
+    for (int i = 1; i < n; i++) {
+        if (x[i][0] < box[0]) box[0] = x[i][0];
+        if (x[i][1] < box[1]) box[1] = x[i][1];
+        if (x[i][0] > box[2]) box[2] = x[i][0];
+        if (x[i][1] > box[3]) box[3] = x[i][1];
+    }
+    box[0] -= grow;
+    box[1] -= grow;
+    box[2] += grow;
+    box[3] += grow;
+}
+
+/* 1: conflict (exact), 2: near-miss, 0: free, <0: error */
+static int candidate_conflicts(nf *g, const nf_cand *c)
+{
+    conflict_ctx q = {g, c, NULL, NULL, NULL, 0};
+    for (int k = 0; k < c->ntri; k++) {
+        q.tri = &c->tri[3 * k];
+        const double *x[3] = {pos(g, q.tri[0]), pos(g, q.tri[1]), pos(g, q.tri[2])};
+        double box[4];
+        box_of(x, 3, 0, box);
+        int r = noffset2d_adt_query(g->adt, box, visit_exact, &q);
+        if (r)
+            return r < 0 ? r : 1;
+    }
+    if (!(g->opt->proximity > 0))
+        return 0;
+    q.delta = g->opt->proximity * c->h;
+    for (int k = 0; k < c->np; k++) {
+        if (!IS_TMP(c->poly[k]))
+            continue;
+        const double *x[1] = {pos(g, c->poly[k])};
+        double box[4];
+        box_of(x, 1, q.delta, box);
+        q.x = x[0];
+        q.y = NULL;
+        int r = noffset2d_adt_query(g->adt, box, visit_near, &q);
+        if (r)
+            return r < 0 ? r : 2;
+    }
+    for (int k = 0; k + 1 < c->ntop; k++) {
+        const double *x[2] = {pos(g, c->top[k]), pos(g, c->top[k + 1])};
+        double box[4];
+        box_of(x, 2, q.delta, box);
+        q.x = x[0];
+        q.y = x[1];
+        int r = noffset2d_adt_query(g->adt, box, visit_near, &q);
+        if (r)
+            return r < 0 ? r : 2;
+    }
+    return 0;
+}
+
+static int accept_candidate(nf *g, const nf_cand *c)
+{
+    for (int k = 0; k < c->ntri; k++) {
+        nf_item it = {IT_TRI, {c->tri[3 * k], c->tri[3 * k + 1], c->tri[3 * k + 2]}, 0, 0, {0, 0}};
+        if (add_item(g, &it))
+            return NOF_ENOMEM;
+    }
+    for (int k = 0; k + 1 < c->ntop; k++) {
+        nf_item it = {IT_FRONT, {c->top[k], c->top[k + 1], NOF_NONE}, 0, 0, {0, 0}};
+        noffset2d_left_normal(pos(g, c->top[k]), pos(g, c->top[k + 1]), it.n);
+        if (add_item(g, &it))
+            return NOF_ENOMEM;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- the initial front */
+
+typedef struct half_edge {
+    nof_idx a, b;
+    int32_t ent;
+    int grows;
+    nof_boundary_sizing s;
+} half_edge;
+
+static int cmp_half_edge(const void *x, const void *y)
+{
+    const half_edge *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    return (p->ent > q->ent) - (p->ent < q->ent);
+}
+
+/* Builds the front edges of region r from the boundary entities that grow into it and
+ * links them along the region's boundary (face tracing, so that a region touching itself
+ * at a vertex is followed correctly). */
+static int init_front(nf *g, int32_t r, int32_t *nfront)
+{
+    const nof_mesh *m = g->m;
+    half_edge *he = NULL;
+    int32_t nhe = 0, cap = 0;
+    int rc = 0;
+    for (nof_idx j = 0; j < m->nb && !rc; j++) {
+        if (m->bmarker[j] == NOF_NONE && (m->bflags[j] & NOF_BF_FRONT))
+            continue; /* a front of an earlier offsetting stage: no geometry */
+        int32_t left = m->bregion[2 * j], right = m->bregion[2 * j + 1];
+        for (int side = 0; side < 2 && !rc; side++) {
+            if ((side == 0 ? left : right) != r)
+                continue;
+            if (RESERVE(he, cap, nhe + 1)) {
+                rc = NOF_ENOMEM;
+                break;
+            }
+            half_edge *x = &he[nhe++];
+            x->a = m->bverts[2 * j + side];
+            x->b = m->bverts[2 * j + 1 - side];
+            x->ent = j;
+            rc = g->h->sizing_boundary(g->st, m->bmarker[j], left, right, r, &x->s);
+            if (rc)
+                rc = g->h->fail(g->st, rc, "2d-noffset: no sizing for boundary entity %d", j);
+            x->grows = x->s.grows && x->s.hloc > 0 && x->s.factor > 0 && x->s.maxlevel > 0;
+        }
+    }
+    if (rc) {
+        free(he);
+        return rc;
+    }
+    qsort(he, (size_t)nhe, sizeof *he, cmp_half_edge);
+    int32_t *edge_of = malloc((size_t)(nhe ? nhe : 1) * sizeof *edge_of);
+    if (!edge_of) {
+        free(he);
+        return NOF_ENOMEM;
+    }
+    int32_t first = g->ne;
+    for (int32_t i = 0; i < nhe; i++) {
+        edge_of[i] = NOF_NONE;
+        if (!he[i].grows)
+            continue;
+        if (RESERVE(g->e, g->necap, g->ne + 1)) {
+            rc = NOF_ENOMEM;
+            break;
+        }
+        nf_edge *e = &g->e[g->ne];
+        e->a = he[i].a;
+        e->b = he[i].b;
+        e->level = 0;
+        e->region = r;
+        e->hloc = he[i].s.hloc;
+        e->factor = he[i].s.factor;
+        e->subdivide = he[i].s.subdivide;
+        e->maxlevel = he[i].s.maxlevel;
+        e->prev = e->next = NOF_NONE;
+        e->active = 1;
+        edge_of[i] = g->ne++;
+    }
+    for (int32_t i = 0; i < nhe && !rc; i++) {
+        if (edge_of[i] == NOF_NONE)
+            continue;
+        /* the half-edges leaving b form a contiguous run of the sorted array */
+        nof_idx v = he[i].b;
+        int32_t lo = 0, hi = nhe;
+        while (lo < hi) {
+            int32_t mid = (lo + hi) / 2;
+            if (he[mid].a < v)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        int32_t best = -1;
+        for (int32_t j = lo; j < nhe && he[j].a == v; j++)
+            if (best < 0 || noffset2d_cw_before(g->pr, pos(g, v), pos(g, he[i].a),
+                                                pos(g, he[j].b), pos(g, he[best].b)))
+                best = j;
+        if (best >= 0 && edge_of[best] != NOF_NONE && best != i) {
+            g->e[edge_of[i]].next = edge_of[best];
+            g->e[edge_of[best]].prev = edge_of[i];
+        }
+    }
+    *nfront = g->ne - first;
+    free(edge_of);
+    free(he);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- one layer */
+
+static double dist2(const double *a, const double *b)
+{
+    double dx = a[0] - b[0], dy = a[1] - b[1];
+    return dx * dx + dy * dy;
+}
+
+static int push_cand(nf *g, nf_cand **out)
+{
+    if (RESERVE(g->cand, g->ncandcap, g->ncand + 1))
+        return NOF_ENOMEM;
+    nf_cand *c = &g->cand[g->ncand++];
+    memset(c, 0, sizeof *c);
+    c->edge2 = NOF_NONE;
+    *out = c;
+    return 0;
+}
+
+/* The top chain from image ta to image tb (front direction) with extra points where it is
+ * longer than maxedgelength; appends to c->top.  0, or 1 when too many pieces. */
+static int top_chain(nf *g, nf_cand *c, int32_t ta, int32_t tb, nof_idx oa, nof_idx ob,
+                     int32_t layer)
+{
+    const double *a = g->img[ta].x, *b = g->img[tb].x;
+    double len = sqrt(dist2(a, b));
+    int pieces = 1;
+    if (len > g->maxedge)
+        pieces = (int)ceil(len / g->maxedge);
+    if (pieces > 16 || c->ntop + pieces + 1 > MAXPOLY)
+        return 1;
+    c->top[c->ntop++] = TMP(ta);
+    for (int i = 1; i < pieces; i++) {
+        double t = (double)i / pieces;
+        double x[2] = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
+        int32_t k;
+        if (new_img(g, x, t < 0.5 ? oa : ob, layer, &k))
+            return NOF_ENOMEM;
+        a = g->img[ta].x; /* the image array may have moved */
+        b = g->img[tb].x;
+        c->top[c->ntop++] = TMP(k);
+    }
+    if (pieces > 1)
+        g->nsplit++;
+    c->top[c->ntop++] = TMP(tb);
+    return 0;
+}
+
+/* interior angle of the front o->p->q at p, on the region side, in (0, 2 pi) */
+static double interior_angle(const double *o, const double *p, const double *q)
+{
+    double d1[2] = {p[0] - o[0], p[1] - o[1]}, d2[2] = {q[0] - p[0], q[1] - p[1]};
+    double turn = atan2(d1[0] * d2[1] - d1[1] * d2[0], d1[0] * d2[0] + d1[1] * d2[1]);
+    return M_PI - turn;
+}
+
+static int reserve_scratch(nf *g)
+{
+    if (g->ne <= g->scap)
+        return 0;
+    int32_t cap = g->ne * 2;
+    int32_t *a = realloc(g->ia, (size_t)cap * sizeof *a);
+    if (a) g->ia = a;
+    int32_t *b = realloc(g->ib, (size_t)cap * sizeof *b);
+    if (b) g->ib = b;
+    int32_t *p = realloc(g->pent, (size_t)cap * sizeof *p);
+    if (p) g->pent = p;
+    int32_t *ac = realloc(g->act, (size_t)cap * sizeof *ac);
+    if (ac) g->act = ac;
+    double *h = realloc(g->eh, (size_t)cap * sizeof *h);
+    if (h) g->eh = h;
+    if (!a || !b || !p || !ac || !h)
+        return NOF_ENOMEM;
+    g->scap = cap;
+    return 0;
+}
+
+/* Grows one layer on the active front edges of g->region; *grown = candidates accepted. */
+static int grow_layer(nf *g, int32_t *grown)
+{
+    int rc = reserve_scratch(g);
+    if (rc)
+        return rc;
+    int32_t nact = 0;
+    for (int32_t i = 0; i < g->ne; i++) {
+        nf_edge *e = &g->e[i];
+        if (!e->active || e->region != g->region)
+            continue;
+        if (e->level >= e->maxlevel) {
+            e->active = 0; /* maxlevel reached: a final front edge */
+            continue;
+        }
+        g->act[nact++] = i;
+        g->eh[i] = e->hloc * pow(e->factor, e->level);
+        g->ia[i] = g->ib[i] = -1;
+        g->pent[i] = NOF_NONE;
+    }
+    *grown = 0;
+    if (nact == 0)
+        return 0;
+    g->nimg = 0;
+    g->ncand = 0;
+
+    /* 1. node creation */
+    for (int32_t k = 0; k < nact; k++) {
+        int32_t ei = g->act[k];
+        nf_edge *e = &g->e[ei];
+        nof_idx f = e->prev;
+        int fact = f != NOF_NONE && g->e[f].active;
+        double img[2][2];
+        int32_t layer = e->level + 1;
+        if (fact) {
+            nf_edge *fe = &g->e[f];
+            int first = fe->level == 0 && e->level == 0;
+            int n = noffset2d_node_images(g->pr, pos(g, fe->a), pos(g, e->a), pos(g, e->b),
+                                          g->eh[f], g->eh[ei], first, img);
+            int32_t k0, k1;
+            if (new_img(g, img[0], e->a, layer, &k0))
+                return NOF_ENOMEM;
+            if (n == 1) {
+                g->ib[f] = g->ia[ei] = k0;
+            } else {
+                if (new_img(g, img[1], e->a, layer, &k1))
+                    return NOF_ENOMEM;
+                g->ib[f] = k0;
+                g->ia[ei] = k1;
+                nf_cand *c;
+                if (push_cand(g, &c))
+                    return NOF_ENOMEM;
+                c->kind = C_CORNER;
+                c->edge = (int32_t)f;
+                c->edge2 = ei;
+                c->level = e->level;
+                c->h = 0.5 * (g->eh[f] + g->eh[ei]);
+            }
+        } else if (noffset2d_node_images(g->pr, NULL, pos(g, e->a), pos(g, e->b), 0, g->eh[ei],
+                                         0, img) == 1) {
+            if (new_img(g, img[0], e->a, layer, &g->ia[ei]))
+                return NOF_ENOMEM;
+        }
+        nof_idx nx = e->next;
+        if (nx == NOF_NONE || !g->e[nx].active) {
+            noffset2d_node_images(g->pr, pos(g, e->a), pos(g, e->b), NULL, g->eh[ei], 0, 0, img);
+            if (new_img(g, img[0], e->b, layer, &g->ib[ei]))
+                return NOF_ENOMEM;
+        }
+    }
+
+    /* 2a. twisted and predicted-twisted quadrilaterals collapse to triangles */
+    for (int round = 0; round < nact; round++) {
+        int changed = 0;
+        for (int32_t k = 0; k < nact; k++) {
+            int32_t ei = g->act[k];
+            const nf_edge *e = &g->e[ei];
+            int32_t A = find(g, g->ia[ei]), B = find(g, g->ib[ei]);
+            if (A == B)
+                continue;
+            const double *p = pos(g, e->a), *q = pos(g, e->b), *a = g->img[A].x,
+                         *b = g->img[B].x;
+            int convex = g->pr->orient2d(p, q, b) > 0 && g->pr->orient2d(q, b, a) > 0 &&
+                         g->pr->orient2d(b, a, p) > 0 && g->pr->orient2d(a, p, q) > 0;
+            int predicted = 0;
+            if (convex && e->level + 2 <= e->maxlevel) {
+                /* the next layer's images, extrapolated along the growth lines */
+                double f = e->factor;
+                double a2[2] = {a[0] + f * (a[0] - p[0]), a[1] + f * (a[1] - p[1])};
+                double b2[2] = {b[0] + f * (b[0] - q[0]), b[1] + f * (b[1] - q[1])};
+                predicted = (b2[0] - a2[0]) * (b[0] - a[0]) + (b2[1] - a2[1]) * (b[1] - a[1]) <= 0;
+            }
+            if (!convex || predicted) {
+                unite(g, A, B);
+                g->ncollapse++;
+                changed = 1;
+            }
+        }
+        if (!changed)
+            break;
+    }
+
+    /* 2b. 2D-Terminateline: end the mesh line at P, merging two quadrilaterals */
+    for (int32_t k = 0; k < nact; k++) {
+        int32_t ei = g->act[k];
+        nf_edge *e = &g->e[ei];
+        nof_idx f = e->prev;
+        if (f == NOF_NONE || !g->e[f].active || g->ia[f] < 0)
+            continue;
+        nf_edge *fe = &g->e[f];
+        if (fe->level < g->terminateline || e->level < g->terminateline)
+            continue;
+        if (g->pent[f] != NOF_NONE || g->pent[ei] != NOF_NONE)
+            continue;
+        int32_t Lp = find(g, g->ia[f]), Pp = find(g, g->ib[f]), Pp2 = find(g, g->ia[ei]),
+                Rp = find(g, g->ib[ei]);
+        if (Pp != Pp2 || Lp == Pp || Rp == Pp || Lp == Rp || g->img[Pp].count != 1)
+            continue;
+        /* a merged pair must be two plain quadrilaterals: no collapsed neighbours */
+        const double *L = pos(g, fe->a), *P = pos(g, e->a), *R = pos(g, e->b);
+        const double *lp = g->img[Lp].x, *rp = g->img[Rp].x;
+        if (!(g->pr->in_diametral(2, lp, rp, P) < 0)) /* angle L'PR' < pi/2 */
+            continue;
+        if (!(interior_angle(L, P, R) > 0.75 * M_PI))
+            continue;
+        if (sqrt(dist2(lp, rp)) > g->maxedge)
+            continue;
+        g->pent[f] = ei; /* f's candidate becomes the pentagon L P R R' L' */
+        g->pent[ei] = PENT_ABSORBED;
+        g->nterminate++;
+    }
+
+    /* 2c. candidates */
+    for (int32_t k = 0; k < nact; k++) {
+        int32_t ei = g->act[k];
+        const nf_edge *e = &g->e[ei];
+        if (g->pent[ei] == PENT_ABSORBED)
+            continue; /* part of the previous edge's pentagon */
+        nf_cand *c;
+        if (push_cand(g, &c))
+            return NOF_ENOMEM;
+        c->edge = ei;
+        c->level = e->level;
+        c->h = g->eh[ei];
+        noffset2d_left_normal(pos(g, e->a), pos(g, e->b), c->n);
+        int32_t A = find(g, g->ia[ei]), B = find(g, g->ib[ei]);
+        int bad = 0;
+        if (g->pent[ei] >= 0) {
+            int32_t e2 = g->pent[ei];
+            const nf_edge *x = &g->e[e2];
+            c->kind = C_PENT;
+            c->edge2 = e2;
+            B = find(g, g->ib[e2]);
+            double n2[2];
+            noffset2d_left_normal(pos(g, x->a), pos(g, x->b), n2);
+            c->n[0] = 0.5 * (c->n[0] + n2[0]);
+            c->n[1] = 0.5 * (c->n[1] + n2[1]);
+            c->poly[c->np++] = e->a;
+            c->poly[c->np++] = e->b;
+            c->poly[c->np++] = x->b;
+            bad = top_chain(g, c, A, B, e->a, x->b, e->level + 1);
+        } else if (A == B) {
+            c->kind = C_TRI;
+            c->poly[c->np++] = e->a;
+            c->poly[c->np++] = e->b;
+            c->poly[c->np++] = TMP(A);
+        } else {
+            c->kind = C_QUAD;
+            c->poly[c->np++] = e->a;
+            c->poly[c->np++] = e->b;
+            bad = top_chain(g, c, A, B, e->a, e->b, e->level + 1);
+        }
+        if (bad < 0)
+            return bad;
+        if (c->kind != C_TRI && !bad) {
+            for (int i = c->ntop - 1; i >= 0; i--)
+                c->poly[c->np++] = c->top[i];
+            /* isotropic: the layer is as thick as its edges are long */
+            double len = sqrt(dist2(pos(g, c->top[0]), pos(g, c->top[c->ntop - 1])));
+            if (c->h >= g->opt->isotropy * len)
+                bad = 1;
+        }
+        c->accepted = !bad; /* provisional: the tests below decide */
+    }
+    /* the corner triangles of the first layer: (P, image for e, image for f) */
+    for (int32_t k = 0; k < g->ncand; k++) {
+        nf_cand *c = &g->cand[k];
+        if (c->kind != C_CORNER)
+            continue;
+        int32_t A = find(g, g->ib[c->edge]), B = find(g, g->ia[c->edge2]);
+        const nf_edge *e = &g->e[c->edge2];
+        double n1[2], n2[2];
+        noffset2d_left_normal(pos(g, g->e[c->edge].a), pos(g, e->a), n1);
+        noffset2d_left_normal(pos(g, e->a), pos(g, e->b), n2);
+        c->n[0] = 0.5 * (n1[0] + n2[0]);
+        c->n[1] = 0.5 * (n1[1] + n2[1]);
+        c->accepted = A != B;
+        if (!c->accepted)
+            continue;
+        c->poly[0] = e->a;
+        c->poly[1] = TMP(B);
+        c->poly[2] = TMP(A);
+        c->np = 3;
+        c->top[0] = TMP(A);
+        c->top[1] = TMP(B);
+        c->ntop = 2;
+        g->ncorner++;
+    }
+
+    /* 3. the local validity of each polygon, then the global test, in order */
+    int32_t item0 = g->nit;
+    for (int32_t k = 0; k < g->ncand; k++) {
+        nf_cand *c = &g->cand[k];
+        if (!c->accepted)
+            continue;
+        if (!triangulate_candidate(g, c)) {
+            c->accepted = 0;
+            continue;
+        }
+        int r = candidate_conflicts(g, c);
+        if (r < 0)
+            return r;
+        if (r) {
+            c->accepted = 0;
+            if (r == 2)
+                g->nnearmiss++;
+            continue;
+        }
+        if (accept_candidate(g, c))
+            return NOF_ENOMEM;
+    }
+
+    /* 4. commit: images of accepted candidates become points */
+    int32_t *map = malloc((size_t)(g->nimg ? g->nimg : 1) * sizeof *map);
+    if (!map)
+        return NOF_ENOMEM;
+    for (int32_t i = 0; i < g->nimg; i++)
+        map[i] = NOF_NONE;
+    nof_idx np_before = g->np;
+    rc = 0;
+    for (int32_t k = 0; k < g->ncand && !rc; k++) {
+        nf_cand *c = &g->cand[k];
+        if (!c->accepted) {
+            if (c->kind != C_CORNER)
+                g->nrejected++;
+            continue;
+        }
+        nof_idx *lists[3] = {c->poly, c->top, c->tri};
+        int counts[3] = {c->np, c->ntop, 3 * c->ntri};
+        for (int l = 0; l < 3 && !rc; l++)
+            for (int i = 0; i < counts[l] && !rc; i++) {
+                nof_idx v = lists[l][i];
+                if (!IS_TMP(v))
+                    continue;
+                int32_t t = TMP_INDEX(v);
+                if (map[t] == NOF_NONE) {
+                    const nf_img *im = &g->img[t];
+                    rc = add_point(g, im->x, im->layer, im->origin, &map[t]);
+                    if (im->layer > g->maxlayer)
+                        g->maxlayer = im->layer;
+                }
+                lists[l][i] = map[t];
+            }
+    }
+    for (int32_t i = item0; i < g->nit && !rc; i++)
+        for (int k = 0; k < 3; k++)
+            if (IS_TMP(g->it[i].v[k]))
+                g->it[i].v[k] = map[TMP_INDEX(g->it[i].v[k])];
+    free(map);
+    if (rc)
+        return rc;
+
+    /* cells, and the new front from the top chains */
+    for (int32_t k = 0; k < nact; k++)
+        g->e[g->act[k]].active = 0;
+    int32_t ne_before = g->ne;
+    for (int32_t k = 0; k < g->ncand; k++) {
+        nf_cand *c = &g->cand[k];
+        if (!c->accepted)
+            continue;
+        (*grown)++;
+        if (RESERVE(g->c, g->nccap, g->nc + 1) || RESERVE(g->cv, g->ncvcap, g->ncv + c->np))
+            return NOF_ENOMEM;
+        nf_cell *cell = &g->c[g->nc++];
+        cell->off = g->ncv;
+        cell->nv = c->np;
+        cell->region = g->region;
+        cell->layer = c->level + 1;
+        cell->quad = c->kind == C_QUAD && c->np == 4;
+        cell->subdiv = cell->quad ? g->e[c->edge].subdivide : 0;
+        memcpy(&g->cv[g->ncv], c->poly, (size_t)c->np * sizeof *g->cv);
+        g->ncv += c->np;
+        for (int i = 0; i + 1 < c->ntop; i++) {
+            if (RESERVE(g->e, g->necap, g->ne + 1))
+                return NOF_ENOMEM;
+            const nf_edge *b1 = &g->e[c->edge];
+            const nf_edge *b2 = c->edge2 != NOF_NONE ? &g->e[c->edge2] : b1;
+            nf_edge *x = &g->e[g->ne++];
+            x->a = c->top[i];
+            x->b = c->top[i + 1];
+            x->level = c->level + 1;
+            x->region = g->region;
+            x->hloc = c->kind == C_CORNER ? 0.5 * (b1->hloc + b2->hloc) : b1->hloc;
+            x->factor = c->kind == C_CORNER ? 0.5 * (b1->factor + b2->factor) : b1->factor;
+            x->subdivide = b1->subdivide < b2->subdivide ? b1->subdivide : b2->subdivide;
+            x->maxlevel = b1->maxlevel < b2->maxlevel ? b1->maxlevel : b2->maxlevel;
+            x->prev = x->next = NOF_NONE;
+            x->active = 1;
+        }
+    }
+    /* link the new edges through their shared new points */
+    int32_t nnew = g->np - np_before;
+    if (nnew > 0 && g->ne > ne_before) {
+        int32_t *start = malloc((size_t)nnew * sizeof *start), *end = malloc((size_t)nnew * sizeof *end);
+        if (!start || !end) {
+            free(start);
+            free(end);
+            return NOF_ENOMEM;
+        }
+        for (int32_t i = 0; i < nnew; i++)
+            start[i] = end[i] = NOF_NONE;
+        for (int32_t i = ne_before; i < g->ne; i++) {
+            if (start[g->e[i].a - np_before] == NOF_NONE)
+                start[g->e[i].a - np_before] = i;
+            if (end[g->e[i].b - np_before] == NOF_NONE)
+                end[g->e[i].b - np_before] = i;
+        }
+        for (int32_t i = ne_before; i < g->ne; i++) {
+            nof_idx nx = start[g->e[i].b - np_before];
+            if (nx != NOF_NONE && g->e[nx].prev == NOF_NONE && nx != i) {
+                g->e[i].next = nx;
+                g->e[nx].prev = i;
+            }
+        }
+        free(start);
+        free(end);
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- subdivision */
+
+typedef struct edge_ref {
+    nof_idx lo, hi; /* sorted vertex pair */
+    int32_t cell;
+} edge_ref;
+
+static int cmp_edge_ref(const void *x, const void *y)
+{
+    const edge_ref *p = x, *q = y;
+    if (p->lo != q->lo)
+        return p->lo < q->lo ? -1 : 1;
+    if (p->hi != q->hi)
+        return p->hi < q->hi ? -1 : 1;
+    return (p->cell > q->cell) - (p->cell < q->cell);
+}
+
+/* first entry of edge (a, b) in the sorted table, or -1 */
+static int32_t find_edge(const edge_ref *t, int32_t n, nof_idx a, nof_idx b)
+{
+    edge_ref k = {a < b ? a : b, a < b ? b : a, -1};
+    int32_t lo = 0, hi = n;
+    while (lo < hi) {
+        int32_t mid = (lo + hi) / 2;
+        if (cmp_edge_ref(&t[mid], &k) < 0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < n && t[lo].lo == k.lo && t[lo].hi == k.hi ? lo : -1;
+}
+
+typedef struct lateral {
+    nof_idx lo, hi;    /* key */
+    nof_idx base, top; /* growth direction base -> top */
+    int32_t level;     /* 2^level pieces */
+    nof_idx first;     /* first of the 2^level - 1 inner points, base to top */
+} lateral;
+
+static int cmp_lateral(const void *x, const void *y)
+{
+    const lateral *p = x, *q = y;
+    if (p->lo != q->lo)
+        return p->lo < q->lo ? -1 : 1;
+    return (p->hi > q->hi) - (p->hi < q->hi);
+}
+
+static const lateral *find_lateral(const lateral *t, int32_t n, nof_idx a, nof_idx b)
+{
+    lateral k = {a < b ? a : b, a < b ? b : a, 0, 0, 0, 0};
+    const lateral *r = bsearch(&k, t, (size_t)n, sizeof *t, cmp_lateral);
+    return r;
+}
+
+/* points of lateral edge l from vertex `from` (base or top) to the other end, inclusive;
+ * returns their number */
+static int lateral_points(const lateral *l, nof_idx from, nof_idx *out)
+{
+    int n = 1 << l->level, k = 0;
+    int up = from == l->base;
+    for (int i = 0; i <= n; i++) {
+        int j = up ? i : n - i;
+        out[k++] = j == 0 ? l->base : j == n ? l->top : l->first + j - 1;
+    }
+    return k;
+}
+
+typedef struct slice_edge {
+    nof_idx a, b;
+    int32_t region;
+} slice_edge;
+
+/* Anisotropy enhancement (thesis 3.2.2, Fig. 3.6 / 6.7): a quadrilateral of a front with
+ * `subdivide` = s is cut parallel to the front into 2^s thinner ones; neighbours across a
+ * lateral edge differ by at most one level, so a coarser neighbour gets at most one
+ * extra (hanging) vertex per slice and no node is highly connected.  Rebuilds g->c/g->cv
+ * and returns the new inner layer edges in *se. */
+static int subdivide_cells(nf *g, slice_edge **se, int32_t *nse)
+{
+    *se = NULL;
+    *nse = 0;
+    int any = 0;
+    for (int32_t c = 0; c < g->nc; c++)
+        if (g->c[c].quad && g->c[c].subdiv > 0)
+            any = 1;
+    if (!any)
+        return 0;
+    int rc = 0;
+    edge_ref *t = malloc((size_t)g->ncv * sizeof *t);
+    int32_t *lev = malloc((size_t)g->nc * sizeof *lev);
+    lateral *lat = malloc((size_t)(2 * g->nc) * sizeof *lat);
+    nof_idx *ncv = NULL;
+    int32_t nncv = 0, ncvcap = 0;
+    slice_edge *out = NULL;
+    int32_t nout = 0, outcap = 0;
+    int32_t nlat = 0;
+    if (!t || !lev || !lat) {
+        rc = NOF_ENOMEM;
+        goto done;
+    }
+    int32_t nt = 0;
+    for (int32_t c = 0; c < g->nc; c++) {
+        const nf_cell *cl = &g->c[c];
+        lev[c] = cl->quad ? (cl->subdiv > 20 ? 20 : cl->subdiv) : 0;
+        for (int i = 0; i < cl->nv; i++) {
+            nof_idx a = g->cv[cl->off + i], b = g->cv[cl->off + (i + 1) % cl->nv];
+            t[nt].lo = a < b ? a : b;
+            t[nt].hi = a < b ? b : a;
+            t[nt++].cell = c;
+        }
+    }
+    qsort(t, (size_t)nt, sizeof *t, cmp_edge_ref);
+    /* neighbours across a lateral edge differ by at most one level */
+    for (int changed = 1; changed;) {
+        changed = 0;
+        for (int32_t c = 0; c < g->nc; c++) {
+            const nf_cell *cl = &g->c[c];
+            if (!cl->quad || lev[c] == 0)
+                continue;
+            for (int s = 0; s < 2; s++) {
+                nof_idx a = g->cv[cl->off + (s ? 1 : 0)], b = g->cv[cl->off + (s ? 2 : 3)];
+                for (int32_t k = find_edge(t, nt, a, b); k >= 0 && k < nt && t[k].lo == (a < b ? a : b) &&
+                                                         t[k].hi == (a < b ? b : a);
+                     k++)
+                    if (t[k].cell != c && lev[c] > lev[t[k].cell] + 1) {
+                        lev[c] = lev[t[k].cell] + 1;
+                        changed = 1;
+                    }
+            }
+        }
+    }
+    /* lateral edges and their inner points */
+    for (int32_t c = 0; c < g->nc; c++) {
+        const nf_cell *cl = &g->c[c];
+        if (!cl->quad || lev[c] == 0)
+            continue;
+        for (int s = 0; s < 2; s++) {
+            nof_idx a = g->cv[cl->off + (s ? 1 : 0)], b = g->cv[cl->off + (s ? 2 : 3)];
+            lateral k = {a < b ? a : b, a < b ? b : a, a, b, lev[c], NOF_NONE};
+            lat[nlat++] = k;
+        }
+    }
+    qsort(lat, (size_t)nlat, sizeof *lat, cmp_lateral);
+    int32_t w = 0;
+    for (int32_t i = 0; i < nlat; i++) {
+        if (w > 0 && lat[w - 1].lo == lat[i].lo && lat[w - 1].hi == lat[i].hi) {
+            if (lat[i].level > lat[w - 1].level)
+                lat[w - 1].level = lat[i].level;
+            continue;
+        }
+        lat[w++] = lat[i];
+    }
+    nlat = w;
+    for (int32_t i = 0; i < nlat && !rc; i++) {
+        lateral *l = &lat[i];
+        int n = 1 << l->level;
+        l->first = g->np;
+        for (int j = 1; j < n && !rc; j++) {
+            const double *p = &g->xy[2 * l->base], *q = &g->xy[2 * l->top];
+            double tt = (double)j / n;
+            double x[2] = {p[0] + tt * (q[0] - p[0]), p[1] + tt * (q[1] - p[1])};
+            nof_idx id;
+            rc = add_point(g, x, g->layer[l->top], l->base, &id);
+        }
+    }
+    if (rc)
+        goto done;
+    /* the new cell list */
+    nf_cell *cells = NULL;
+    int32_t ncells = 0, ccap = 0;
+    for (int32_t c = 0; c < g->nc && !rc; c++) {
+        const nf_cell *cl = &g->c[c];
+        const nof_idx *v = &g->cv[cl->off];
+        if (cl->quad && lev[c] > 0) {
+            const lateral *lp = find_lateral(lat, nlat, v[0], v[3]);
+            const lateral *lq = find_lateral(lat, nlat, v[1], v[2]);
+            int np_ = (1 << lp->level) + 1, nq = (1 << lq->level) + 1;
+            nof_idx *ps = malloc((size_t)(np_ + nq) * sizeof *ps);
+            if (!ps) {
+                rc = NOF_ENOMEM;
+                break;
+            }
+            nof_idx *qs = ps + np_;
+            lateral_points(lp, v[0], ps);
+            lateral_points(lq, v[1], qs);
+            int n = 1 << lev[c], sp = (np_ - 1) / n, sq = (nq - 1) / n;
+            for (int i = 0; i < n && !rc; i++) {
+                int need = sp + sq + 2;
+                if (RESERVE(ncv, ncvcap, nncv + need) || RESERVE(cells, ccap, ncells + 1)) {
+                    rc = NOF_ENOMEM;
+                    break;
+                }
+                nf_cell *nc = &cells[ncells++];
+                *nc = *cl;
+                nc->off = nncv;
+                for (int j = i * sq; j <= (i + 1) * sq; j++)
+                    ncv[nncv++] = qs[j];
+                for (int j = (i + 1) * sp; j >= i * sp; j--)
+                    ncv[nncv++] = ps[j];
+                nc->nv = nncv - nc->off;
+                nc->quad = 0;
+                if (i + 1 < n) {
+                    if (RESERVE(out, outcap, nout + 1)) {
+                        rc = NOF_ENOMEM;
+                        break;
+                    }
+                    out[nout].a = ps[(i + 1) * sp];
+                    out[nout].b = qs[(i + 1) * sq];
+                    out[nout++].region = cl->region;
+                }
+            }
+            free(ps);
+            continue;
+        }
+        /* any other cell: insert the inner points of its subdivided edges */
+        int need = cl->nv;
+        for (int i = 0; i < cl->nv; i++) {
+            const lateral *l = find_lateral(lat, nlat, v[i], v[(i + 1) % cl->nv]);
+            if (l)
+                need += (1 << l->level) - 1;
+        }
+        if (RESERVE(ncv, ncvcap, nncv + need) || RESERVE(cells, ccap, ncells + 1)) {
+            rc = NOF_ENOMEM;
+            break;
+        }
+        nf_cell *nc = &cells[ncells++];
+        *nc = *cl;
+        nc->off = nncv;
+        for (int i = 0; i < cl->nv; i++) {
+            nof_idx a = v[i], b = v[(i + 1) % cl->nv];
+            const lateral *l = find_lateral(lat, nlat, a, b);
+            if (!l) {
+                ncv[nncv++] = a;
+                continue;
+            }
+            int n = 1 << l->level;
+            int up = a == l->base;
+            for (int j = 0; j < n; j++) {
+                int k = up ? j : n - j;
+                ncv[nncv++] = k == 0 ? l->base : k == n ? l->top : l->first + k - 1;
+            }
+        }
+        nc->nv = nncv - nc->off;
+        if (nc->nv != cl->nv)
+            nc->quad = 0;
+    }
+    if (!rc) {
+        free(g->c);
+        free(g->cv);
+        g->c = cells;
+        g->nc = g->nccap = ncells;
+        g->cv = ncv;
+        g->ncv = g->ncvcap = nncv;
+        ncv = NULL;
+        cells = NULL;
+        *se = out;
+        *nse = nout;
+        out = NULL;
+    }
+    free(cells);
+done:
+    free(t);
+    free(lev);
+    free(lat);
+    free(ncv);
+    free(out);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- driver */
+
+static int publish(nf *g)
+{
+    const nof_host *h = g->h;
+    nof_mesh *m = g->m;
+    slice_edge *se = NULL;
+    int32_t nse = 0;
+    int rc = subdivide_cells(g, &se, &nse);
+    if (rc)
+        return rc;
+    int32_t nfront = 0, ntri = 0;
+    for (int32_t i = 0; i < g->ne; i++)
+        if (g->e[i].level > 0)
+            nfront++;
+    for (int32_t c = 0; c < g->nc; c++)
+        if (g->c[c].nv == 3)
+            ntri++;
+    rc = h->mesh_reserve(m, g->np, m->nb + nfront + nse, m->ne + ntri, m->ncell + g->nc - ntri,
+                         m->ncellv + g->ncv);
+    for (nof_idx i = g->np0; i < g->np && !rc; i++) {
+        nof_idx id;
+        rc = h->mesh_add_point(m, &g->xy[2 * i], g->layer[i], g->parent[i], NOF_PF_FRONT, &id);
+        if (!rc && id != i)
+            rc = NOF_EALGO;
+    }
+    for (int32_t c = 0; c < g->nc && !rc; c++) {
+        const nf_cell *cl = &g->c[c];
+        nof_idx id;
+        if (cl->nv == 3)
+            rc = h->mesh_add_element(m, &g->cv[cl->off], cl->region, &id);
+        else
+            rc = h->mesh_add_cell(m, &g->cv[cl->off], cl->nv, cl->region, NOF_CELL_POLYGON, &id);
+    }
+    const uint32_t locked = NOF_BF_FRONT | NOF_BF_LOCKED;
+    for (int32_t i = 0; i < g->ne && !rc; i++) {
+        const nf_edge *e = &g->e[i];
+        if (e->level == 0)
+            continue;
+        nof_idx v[2] = {e->a, e->b}, id;
+        rc = h->mesh_add_boundary(m, v, NOF_NONE, e->region, e->region, locked, &id);
+    }
+    for (int32_t i = 0; i < nse && !rc; i++) {
+        nof_idx v[2] = {se[i].a, se[i].b}, id;
+        rc = h->mesh_add_boundary(m, v, NOF_NONE, se[i].region, se[i].region, locked, &id);
+    }
+    free(se);
+    return rc;
+}
+
+static void nf_free(nf *g)
+{
+    free(g->xy);
+    free(g->layer);
+    free(g->parent);
+    free(g->e);
+    free(g->it);
+    noffset2d_adt_free(g->adt);
+    free(g->c);
+    free(g->cv);
+    free(g->img);
+    free(g->cand);
+    free(g->ia);
+    free(g->ib);
+    free(g->pent);
+    free(g->act);
+    free(g->eh);
+}
+
+static int grow_all(nf *g)
+{
+    const nof_mesh *m = g->m;
+    const nof_host *h = g->h;
+    int rc = 0;
+    /* a private copy of the points: the mesh is only grown at the end */
+    for (nof_idx i = 0; i < m->np && !rc; i++) {
+        nof_idx id;
+        rc = add_point(g, &m->xyz[2 * i], m->layer ? m->layer[i] : NOF_LAYER_NONE,
+                       m->parent ? m->parent[i] : NOF_NONE, &id);
+    }
+    if (rc)
+        return rc;
+    g->np0 = g->np;
+    double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+    for (nof_idx i = 0; i < m->np; i++)
+        for (int k = 0; k < 2; k++) {
+            if (m->xyz[2 * i + k] < lo[k]) lo[k] = m->xyz[2 * i + k];
+            if (m->xyz[2 * i + k] > hi[k]) hi[k] = m->xyz[2 * i + k];
+        }
+    if (m->np == 0)
+        lo[0] = lo[1] = hi[0] = hi[1] = 0;
+    g->adt = noffset2d_adt_new(lo, hi);
+    if (!g->adt)
+        return NOF_ENOMEM;
+    for (nof_idx j = 0; j < m->nb; j++) {
+        nf_item it = {IT_SEG, {m->bverts[2 * j], m->bverts[2 * j + 1], NOF_NONE},
+                      m->bregion[2 * j], m->bregion[2 * j + 1], {0, 0}};
+        if (add_item(g, &it))
+            return NOF_ENOMEM;
+    }
+    for (int32_t r = 0; r < m->nregions; r++) {
+        g->region = m->regions[r].id;
+        nof_region_sizing rs;
+        rc = h->sizing_region(g->st, g->region, &rs);
+        if (rc)
+            return h->fail(g->st, rc, "2d-noffset: no sizing for region %s", m->regions[r].name);
+        g->maxedge = rs.maxedgelength > 0 ? rs.maxedgelength : HUGE_VAL;
+        g->terminateline = rs.terminateline;
+        int32_t nfront = 0;
+        rc = init_front(g, g->region, &nfront);
+        if (rc)
+            return rc;
+        int32_t layers = 0, cells = g->nc;
+        for (;;) {
+            int32_t grown = 0;
+            rc = grow_layer(g, &grown);
+            if (rc)
+                return rc;
+            if (grown == 0)
+                break;
+            layers++;
+        }
+        h->log(g->st, NOF_LOG_INFO, "2d-noffset: region %s: %d front edges, %d layers, %d cells",
+               m->regions[r].name, (int)nfront, (int)layers, (int)(g->nc - cells));
+    }
+    return 0;
+}
+
+int noffset2d_grow(const nof_host *h, nof_stage *st, nof_mesh *m, const noffset2d_options *opt)
+{
+    if (m->dim != 2)
+        return h->fail(st, NOF_EUNSUP, "2d-noffset: needs a 2D mesh, got dimension %d", m->dim);
+    if (m->ne > 0 || m->ncell > 0)
+        return h->fail(st, NOF_EINVAL,
+                       "2d-noffset: the mesh already has elements; run it on the boundary grid");
+    nf g;
+    memset(&g, 0, sizeof g);
+    g.h = h;
+    g.st = st;
+    g.m = m;
+    g.pr = h->pred;
+    g.opt = opt;
+    int rc = grow_all(&g);
+    if (!rc)
+        rc = publish(&g);
+    if (!rc) {
+        h->report(st, "points_added", (double)(m->np - g.np0));
+        h->report(st, "cells", (double)g.nc);
+        h->report(st, "max_layer", (double)g.maxlayer);
+        h->report(st, "stopped_edges", (double)g.nrejected);
+        h->report(st, "near_misses", (double)g.nnearmiss);
+        h->report(st, "collapses", (double)g.ncollapse);
+        h->report(st, "terminated_lines", (double)g.nterminate);
+        h->report(st, "split_edges", (double)g.nsplit);
+        h->report(st, "corner_triangles", (double)g.ncorner);
+    }
+    nf_free(&g);
+    if (rc == NOF_ENOMEM)
+        return h->fail(st, rc, "2d-noffset: out of memory");
+    if (rc == NOF_EALGO)
+        return h->fail(st, rc, "2d-noffset: the mesh did not take the points in order");
+    return rc;
+}

@@ -1,0 +1,85 @@
+/* Node creation (thesis 3.2.1), see noffset2d_image.h. */
+#include <math.h>
+
+#include "noffset2d_image.h"
+
+void noffset2d_left_normal(const double *a, const double *b, double n[2])
+{
+    double dx = b[0] - a[0], dy = b[1] - a[1];
+    double l = hypot(dx, dy);
+    n[0] = -dy / l;
+    n[1] = dx / l;
+}
+
+void noffset2d_shift(const double n1[2], double h1, const double n2[2], double h2,
+                     double s[2])
+{
+    /* R90(v) = (-v.y, v.x);  kappa = n1 . R90(n2) */
+    double r1[2] = {-n1[1], n1[0]}, r2[2] = {-n2[1], n2[0]};
+    double kappa = n1[0] * r2[0] + n1[1] * r2[1];
+    /* s_par = u / kappa with u = h1 R90(n2) - h2 R90(n1) */
+    double u[2] = {h1 * r2[0] - h2 * r1[0], h1 * r2[1] - h2 * r1[1]};
+    double u2 = u[0] * u[0] + u[1] * u[1];
+    double sav[2] = {0.5 * (h1 * n1[0] + h2 * n2[0]), 0.5 * (h1 * n1[1] + h2 * n2[1])};
+    double sav2 = sav[0] * sav[0] + sav[1] * sav[1];
+    double k2 = kappa * kappa;
+    /* w_par = k^2 (h1+h2)^2 / |u/k|^2 = k^4 (h1+h2)^2 / |u|^2, and w_par s_par =
+     * k^3 (h1+h2)^2 u / |u|^2: no division by kappa, continuous at kappa = 0 */
+    double hs2 = (h1 + h2) * (h1 + h2);
+    double wpar = u2 > 0 ? k2 * k2 * hs2 / u2 : 0;
+    double wpar_s[2] = {0, 0};
+    if (u2 > 0) {
+        double c = k2 * kappa * hs2 / u2;
+        wpar_s[0] = c * u[0];
+        wpar_s[1] = c * u[1];
+    }
+    double one_k2 = 1 - k2 > 0 ? 1 - k2 : 0;
+    double wav = sav2 > 0 ? one_k2 * (h1 - h2) * (h1 - h2) / sav2 : 0;
+    double w = wpar + wav;
+    if (!(w > 0)) {
+        /* h1 = h2 and parallel normals: both formulas give the common normal shift */
+        s[0] = sav[0];
+        s[1] = sav[1];
+        return;
+    }
+    s[0] = (wpar_s[0] + wav * sav[0]) / w;
+    s[1] = (wpar_s[1] + wav * sav[1]) / w;
+}
+
+int noffset2d_corner_exceeds_270(const nof_predicates *pr, const double *o, const double *p,
+                                 const double *q)
+{
+    /* above pi the front turns right at p; above 3 pi / 2 the turn is sharper than a right
+     * angle, i.e. (p - o) . (q - p) < 0, i.e. p lies strictly outside the circle on o-q */
+    return pr->orient2d(o, p, q) < 0 && pr->in_diametral(2, o, q, p) < 0;
+}
+
+int noffset2d_node_images(const nof_predicates *pr, const double *o, const double *p,
+                          const double *q, double h1, double h2, int first_layer,
+                          double img[2][2])
+{
+    double n1[2], n2[2], s[2];
+    if (!o || !q) {
+        if (o)
+            noffset2d_left_normal(o, p, n1);
+        else
+            noffset2d_left_normal(p, q, n1);
+        double h = o ? h1 : h2;
+        img[0][0] = p[0] + h * n1[0];
+        img[0][1] = p[1] + h * n1[1];
+        return 1;
+    }
+    noffset2d_left_normal(o, p, n1);
+    noffset2d_left_normal(p, q, n2);
+    if (first_layer && noffset2d_corner_exceeds_270(pr, o, p, q)) {
+        img[0][0] = p[0] + h1 * n1[0];
+        img[0][1] = p[1] + h1 * n1[1];
+        img[1][0] = p[0] + h2 * n2[0];
+        img[1][1] = p[1] + h2 * n2[1];
+        return 2;
+    }
+    noffset2d_shift(n1, h1, n2, h2, s);
+    img[0][0] = p[0] + s[0];
+    img[0][1] = p[1] + s[1];
+    return 1;
+}
