@@ -80,49 +80,86 @@ static int seg_pair(const double *xy, nof_idx a, nof_idx b, nof_idx c, nof_idx d
 }
 
 typedef struct sweep_item {
-    double xmin, xmax, ymin, ymax;
+    double lo[2], hi[2]; /* bounding box */
+    double key;          /* lo[] along the sweep axis (qsort has no context argument) */
     nof_idx j;
 } sweep_item;
+
+static int dbl_cmp(const void *x, const void *y)
+{
+    double a = *(const double *)x, b = *(const double *)y;
+    return (a > b) - (a < b);
+}
+
+/* Number of segment pairs whose ranges overlap along `axis` (O(n log n)): the sweep runs
+ * along the axis with fewer of them, so a stack of long horizontal segments is swept in
+ * y instead of costing n^2 box tests in x. */
+static double overlap_pairs(const sweep_item *it, size_t n, int axis, double *buf)
+{
+    double *lo = buf, *hi = buf + n;
+    for (size_t i = 0; i < n; i++)
+        lo[i] = it[i].lo[axis], hi[i] = it[i].hi[axis];
+    qsort(lo, n, sizeof *lo, dbl_cmp);
+    qsort(hi, n, sizeof *hi, dbl_cmp);
+    double pairs = 0;
+    size_t ended = 0;
+    for (size_t i = 0; i < n; i++) {
+        while (ended < n && hi[ended] < lo[i])
+            ended++;
+        pairs += (double)(i - ended); /* earlier starts that have not ended */
+    }
+    return pairs;
+}
 
 static int sweep_cmp(const void *x, const void *y)
 {
     const sweep_item *p = x, *q = y;
-    if (p->xmin != q->xmin)
-        return p->xmin < q->xmin ? -1 : 1;
+    if (p->key != q->key)
+        return p->key < q->key ? -1 : 1;
     return (p->j > q->j) - (p->j < q->j);
 }
 
-/* Sweep over x with the segments whose x-ranges overlap the sweep position; exact tests
- * only for pairs whose bounding boxes overlap: O(n log n + pairs of overlapping boxes). */
-static int check_intersections(const nof_mesh *m, const char *path, const int *vert_line,
-                               const int *seg_line, nof_error *err)
+/* Sweep along one axis with the segments whose ranges overlap the sweep position; exact
+ * tests only for pairs whose bounding boxes overlap: O(n log n + pairs of overlapping
+ * boxes). */
+static int check_intersections(const nof_mesh *m, const char *path, const int *seg_line,
+                               nof_error *err)
 {
     size_t n = (size_t)m->nb;
     sweep_item *it = nof_xrealloc_array(NULL, n, sizeof *it);
     nof_idx *active = nof_xrealloc_array(NULL, n, sizeof *active);
-    if (!it || !active) {
+    double *buf = nof_xrealloc_array(NULL, 2 * n, sizeof *buf);
+    if (!it || !active || !buf) {
         free(it);
         free(active);
+        free(buf);
         return nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
     }
     for (size_t j = 0; j < n; j++) {
         const double *a = m->xyz + 2 * (size_t)m->bverts[2 * j],
                      *b = m->xyz + 2 * (size_t)m->bverts[2 * j + 1];
-        it[j] = (sweep_item){a[0] < b[0] ? a[0] : b[0], a[0] < b[0] ? b[0] : a[0],
-                             a[1] < b[1] ? a[1] : b[1], a[1] < b[1] ? b[1] : a[1], (nof_idx)j};
+        for (int k = 0; k < 2; k++) {
+            it[j].lo[k] = a[k] < b[k] ? a[k] : b[k];
+            it[j].hi[k] = a[k] < b[k] ? b[k] : a[k];
+        }
+        it[j].j = (nof_idx)j;
     }
+    int ax = overlap_pairs(it, n, 1, buf) < overlap_pairs(it, n, 0, buf) ? 1 : 0, o = 1 - ax;
+    free(buf);
+    for (size_t j = 0; j < n; j++)
+        it[j].key = it[j].lo[ax];
     qsort(it, n, sizeof *it, sweep_cmp);
     size_t nact = 0;
     int rc = 0;
     for (size_t i = 0; i < n && rc == 0; i++) {
         size_t keep = 0;
-        for (size_t k = 0; k < nact; k++) /* drop segments left of the sweep line */
-            if (it[active[k]].xmax >= it[i].xmin)
+        for (size_t k = 0; k < nact; k++) /* drop segments behind the sweep line */
+            if (it[active[k]].hi[ax] >= it[i].lo[ax])
                 active[keep++] = active[k];
         nact = keep;
         for (size_t k = 0; k < nact && rc == 0; k++) {
             const sweep_item *p = &it[active[k]], *q = &it[i];
-            if (p->ymax < q->ymin || q->ymax < p->ymin)
+            if (p->hi[o] < q->lo[o] || q->hi[o] < p->lo[o])
                 continue;
             nof_idx s = p->j < q->j ? p->j : q->j, t = p->j < q->j ? q->j : p->j;
             const nof_idx *sv = m->bverts + 2 * (size_t)s, *tv = m->bverts + 2 * (size_t)t;
@@ -143,7 +180,6 @@ static int check_intersections(const nof_mesh *m, const char *path, const int *v
         }
         active[nact++] = (nof_idx)i;
     }
-    (void)vert_line;
     free(it);
     free(active);
     return rc;
@@ -266,7 +302,7 @@ int io_validate_pslg(const nof_mesh *m, const char *path, const int *vert_line,
                                seg_line[s[j].j], (int)s[j].j + 1, (int)s[j - 1].j + 1);
     free(s);
     if (rc == 0)
-        rc = check_intersections(m, path, vert_line, seg_line, err);
+        rc = check_intersections(m, path, seg_line, err);
     if (rc == 0)
         rc = check_closed(m, path, vert_line, seg_line, err);
     return rc;

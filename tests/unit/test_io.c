@@ -933,6 +933,102 @@ static void test_msh41_foreign(void **state)
     nof_mesh_free(m);
 }
 
+/* Independent brute force on small integer coordinates (exact in int64): do two segments
+ * with distinct endpoints intersect anywhere but in a shared endpoint? */
+static long long cross(const long long *a, const long long *b, const long long *c)
+{
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+static int on_segment(const long long *a, const long long *b, const long long *c)
+{
+    return cross(a, b, c) == 0 && c[0] >= (a[0] < b[0] ? a[0] : b[0]) &&
+           c[0] <= (a[0] < b[0] ? b[0] : a[0]) && c[1] >= (a[1] < b[1] ? a[1] : b[1]) &&
+           c[1] <= (a[1] < b[1] ? b[1] : a[1]);
+}
+
+static int brute_bad_pair(const long long (*p)[2], const int *s, const int *t)
+{
+    int shared = -1;
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++)
+            if (s[i] == t[k])
+                shared = s[i];
+    const long long *a = p[s[0]], *b = p[s[1]], *c = p[t[0]], *d = p[t[1]];
+    if (shared >= 0) { /* only collinear overlap is bad: the other ends on the same side */
+        const long long *o = p[shared], *q = p[s[0] == shared ? s[1] : s[0]],
+                        *r = p[t[0] == shared ? t[1] : t[0]];
+        return cross(o, q, r) == 0 &&
+               (q[0] - o[0]) * (r[0] - o[0]) + (q[1] - o[1]) * (r[1] - o[1]) > 0;
+    }
+    long long d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
+    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+        return 1;
+    return on_segment(a, b, c) || on_segment(a, b, d) || on_segment(c, d, a) ||
+           on_segment(c, d, b);
+}
+
+/* The sweep finds exactly the inputs that have a crossing, overlap or vertex on a
+ * segment interior, on random segments of a small grid (many collinear cases). */
+static void test_random_intersections(void **state)
+{
+    (void)state;
+    unsigned seed = 12345;
+    int rounds = getenv("NOF_TEST_QUICK") ? 300 : 3000, found = 0;
+    for (int round = 0; round < rounds; round++) {
+        int np = 8, ns = 2 + round % 6;
+        long long p[8][2];
+        nof_mesh *m = nof_mesh_new(2);
+        for (int i = 0; i < np; i++) {
+            double x[2];
+            do {
+                seed = seed * 1103515245u + 12345u;
+                p[i][0] = (seed >> 16) % 5;
+                seed = seed * 1103515245u + 12345u;
+                p[i][1] = (seed >> 16) % 5;
+                int dup = 0;
+                for (int k = 0; k < i; k++)
+                    dup |= p[k][0] == p[i][0] && p[k][1] == p[i][1];
+                if (!dup)
+                    break;
+            } while (1);
+            x[0] = (double)p[i][0];
+            x[1] = (double)p[i][1];
+            nof_mesh_add_point(m, x, 0, NOF_NONE, 0, NULL);
+        }
+        int seg[8][2], n = 0;
+        while (n < ns) {
+            seed = seed * 1103515245u + 12345u;
+            int a = (int)((seed >> 16) % (unsigned)np);
+            seed = seed * 1103515245u + 12345u;
+            int b = (int)((seed >> 16) % (unsigned)np);
+            int rep = a == b;
+            for (int k = 0; k < n; k++)
+                rep |= (seg[k][0] == a && seg[k][1] == b) || (seg[k][0] == b && seg[k][1] == a);
+            if (rep)
+                continue;
+            seg[n][0] = a, seg[n][1] = b;
+            nof_idx v[2] = {a, b};
+            nof_mesh_add_boundary(m, v, 1, NOF_NONE, NOF_NONE, 0, NULL);
+            n++;
+        }
+        int bad = 0;
+        for (int i = 0; i < n; i++)
+            for (int k = i + 1; k < n; k++)
+                bad |= brute_bad_pair((const long long(*)[2])p, seg[i], seg[k]);
+        int lines[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+        nof_error err = {0};
+        io_validate_pslg(m, "r", lines, lines, &err);
+        int reported = strstr(err.msg, "crosses") || strstr(err.msg, "overlaps") ||
+                       strstr(err.msg, "lies on the interior");
+        if (bad != reported)
+            fail_msg("round %d: brute force %d, validator '%s'", round, bad, err.msg);
+        found += bad;
+        nof_mesh_free(m);
+    }
+    assert_true(found > rounds / 10 && found < rounds); /* both outcomes were exercised */
+}
+
 /* ---- helpers for tests/io/meshio.sh ---- */
 
 static int write_samples(const char *dir)
@@ -992,6 +1088,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_shared_geometries),
         cmocka_unit_test(test_bad_catalogue),
         cmocka_unit_test(test_earcut),
+        cmocka_unit_test(test_random_intersections),
         cmocka_unit_test(test_roundtrip_2d),
         cmocka_unit_test(test_roundtrip_3d),
         cmocka_unit_test(test_msh22_exact),
