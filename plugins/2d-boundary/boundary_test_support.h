@@ -13,11 +13,12 @@
 #include <noffset/noffset.h>
 
 #include "host/host.h"
+#include "loader/loader.h"
 #include "mesh/mesh.h"
 
 /* A 2D mesh with the given points (input vertices) and segments
  * {a, b, marker, left, right}. */
-static nof_mesh *support_pslg(int np, const double (*xy)[2], int ns, const int (*seg)[5])
+static inline nof_mesh *support_pslg(int np, const double (*xy)[2], int ns, const int (*seg)[5])
 {
     nof_mesh *m = nof_mesh_new(2);
     if (!m)
@@ -40,7 +41,7 @@ fail:
 
 /* Runs plugin p on m with the given params and sizing JSON.  Returns the plugin's code;
  * *msg (optional) receives a copy of the stage's error message. */
-static int support_run(const nof_plugin *p, const char *params, const char *sizing, nof_mesh *m,
+static inline int support_run(const nof_plugin *p, const char *params, const char *sizing, nof_mesh *m,
                        char *msg, size_t msglen)
 {
     nof_error err = {0};
@@ -57,14 +58,14 @@ static int support_run(const nof_plugin *p, const char *params, const char *sizi
     return rc;
 }
 
-static double support_len(const nof_mesh *m, nof_idx j)
+static inline double support_len(const nof_mesh *m, nof_idx j)
 {
     const double *a = m->xyz + 2 * m->bverts[2 * j], *b = m->xyz + 2 * m->bverts[2 * j + 1];
     return hypot(b[0] - a[0], b[1] - a[1]);
 }
 
 /* Exact: do the closed segments ab and cd share a point other than a common end point? */
-static int support_segments_conflict(const nof_predicates *pr, const double *a, const double *b,
+static inline int support_segments_conflict(const nof_predicates *pr, const double *a, const double *b,
                                      const double *c, const double *d)
 {
     const int share_ac = a[0] == c[0] && a[1] == c[1], share_ad = a[0] == d[0] && a[1] == d[1];
@@ -94,7 +95,7 @@ static int support_segments_conflict(const nof_predicates *pr, const double *a, 
 
 /* Number of conflicting pairs of boundary entities (crossing, overlapping, a vertex
  * inside another edge, duplicate point positions used by edges). */
-static long support_pslg_conflicts(const nof_mesh *m)
+static inline long support_pslg_conflicts(const nof_mesh *m)
 {
     const nof_predicates *pr = nof_host_get()->pred;
     long bad = 0;
@@ -116,7 +117,7 @@ static long support_pslg_conflicts(const nof_mesh *m)
 }
 
 /* Largest ratio of the lengths of two boundary edges sharing a vertex. */
-static double support_max_neighbour_ratio(const nof_mesh *m)
+static inline double support_max_neighbour_ratio(const nof_mesh *m)
 {
     double *lo = malloc((size_t)m->np * sizeof *lo), *hi = malloc((size_t)m->np * sizeof *hi);
     for (nof_idx v = 0; v < m->np; v++) {
@@ -142,7 +143,7 @@ static double support_max_neighbour_ratio(const nof_mesh *m)
 
 /* Every point of `before` with NOF_PF_INPUT is in `after` at the same index, same place,
  * still flagged input.  Returns the number of violations. */
-static long support_inputs_kept(const nof_mesh *before, const nof_mesh *after)
+static inline long support_inputs_kept(const nof_mesh *before, const nof_mesh *after)
 {
     long bad = 0;
     for (nof_idx i = 0; i < before->np; i++) {
@@ -158,7 +159,7 @@ static long support_inputs_kept(const nof_mesh *before, const nof_mesh *after)
 
 /* Every point is used by a boundary edge and every edge keeps a marker / region pair
  * that existed in `before`.  Returns the number of violations. */
-static long support_grid_consistent(const nof_mesh *before, const nof_mesh *after)
+static inline long support_grid_consistent(const nof_mesh *before, const nof_mesh *after)
 {
     long bad = 0;
     char *used = calloc((size_t)after->np + 1, 1);
@@ -176,6 +177,112 @@ static long support_grid_consistent(const nof_mesh *before, const nof_mesh *afte
         bad += !used[v];
     free(used);
     return bad;
+}
+
+/* A plugin of the build tree ($BUILD/plugins/<name>.so, BUILD defaulting to "build"),
+ * loaded through the host's loader; NULL with a message on stderr when it is missing. */
+static inline const nof_plugin *support_load_plugin(const char *name)
+{
+    static int loader_ready = 0;
+    nof_error err = {0};
+    if (!loader_ready) {
+        if (nof_loader_init(&err)) {
+            fprintf(stderr, "loader: %s\n", err.msg);
+            return NULL;
+        }
+        loader_ready = 1;
+    }
+    const char *build = getenv("BUILD");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/plugins/%s.so", build && *build ? build : "build", name);
+    const nof_loaded_plugin *lp = NULL;
+    if (nof_loader_load(path, &lp, &err)) {
+        fprintf(stderr, "cannot load %s: %s\n", path, err.msg);
+        return NULL;
+    }
+    return lp->desc;
+}
+
+/* Closest point q of p on segment ab (floating point). */
+static inline void support_closest(const double *a, const double *b, const double *p, double q[2])
+{
+    const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+    double u = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
+    u = u < 0 ? 0 : u > 1 ? 1 : u;
+    q[0] = a[0] + u * dx;
+    q[1] = a[1] + u * dy;
+}
+
+/* Largest distance of a vertex of the marker-mk edges of mesh a from the marker-mk
+ * polyline of mesh b (one direction of the Hausdorff distance of the two faces). */
+static inline double support_face_distance(const nof_mesh *a, const nof_mesh *b, int mk)
+{
+    double worst = 0;
+    for (nof_idx i = 0; i < a->nb; i++) {
+        if (a->bmarker[i] != mk)
+            continue;
+        for (int k = 0; k < 2; k++) {
+            const double *p = a->xyz + 2 * a->bverts[2 * i + k];
+            double best = HUGE_VAL;
+            for (nof_idx j = 0; j < b->nb; j++) {
+                if (b->bmarker[j] != mk)
+                    continue;
+                double q[2];
+                support_closest(b->xyz + 2 * b->bverts[2 * j], b->xyz + 2 * b->bverts[2 * j + 1], p, q);
+                best = fmin(best, hypot(q[0] - p[0], q[1] - p[1]));
+            }
+            worst = fmax(worst, best);
+        }
+    }
+    return worst;
+}
+
+/* For every vertex P of face `from` with x in [x0, x1] and the face `to` closer than
+ * `near`: the distance from the foot of P on `to` to the nearest vertex of `to` (0 when
+ * P has a partner exactly across).  Returns the worst; *count (optional) gets the number
+ * of points looked at. */
+static inline double support_partner_offset(const nof_mesh *m, int from, int to, double x0, double x1,
+                                     double near, long *count)
+{
+    double worst = 0;
+    long n = 0;
+    char *on = calloc((size_t)m->np + 1, 1);
+    for (nof_idx j = 0; j < m->nb; j++)
+        if (m->bmarker[j] == from)
+            on[m->bverts[2 * j]] = on[m->bverts[2 * j + 1]] = 1;
+    for (nof_idx p = 0; p < m->np; p++) {
+        const double *xp = m->xyz + 2 * p;
+        if (!on[p] || xp[0] < x0 || xp[0] > x1)
+            continue;
+        double best = HUGE_VAL, foot[2] = {0, 0};
+        for (nof_idx j = 0; j < m->nb; j++) {
+            if (m->bmarker[j] != to)
+                continue;
+            double q[2];
+            support_closest(m->xyz + 2 * m->bverts[2 * j], m->xyz + 2 * m->bverts[2 * j + 1], xp, q);
+            const double d = hypot(q[0] - xp[0], q[1] - xp[1]);
+            if (d < best) {
+                best = d;
+                foot[0] = q[0];
+                foot[1] = q[1];
+            }
+        }
+        if (!(best < near))
+            continue;
+        n++;
+        double nearest = HUGE_VAL;
+        for (nof_idx j = 0; j < m->nb; j++)
+            if (m->bmarker[j] == to)
+                for (int k = 0; k < 2; k++) {
+                    const double *v = m->xyz + 2 * m->bverts[2 * j + k];
+                    nearest = fmin(nearest, hypot(v[0] - foot[0], v[1] - foot[1]));
+                }
+        worst = fmax(worst, nearest);
+    }
+    free(on);
+    if (count)
+        *count = n;
+    return worst;
 }
 
 #endif

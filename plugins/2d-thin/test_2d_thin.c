@@ -102,69 +102,6 @@ static const char *thin_sizing =
     "\"upper\"], \"thickness\": 0.01, \"deviationdist\": 0.001, \"deviationportion\": 0.2, "
     "\"angle\": 10}]}";
 
-/* For every point of face `from` with the other face within `thickness` and x inside
- * [x0, x1]: distance from its foot on face `to` to the nearest point of `to`. */
-static double worst_partner_offset(const nof_mesh *m, int from, int to, double x0, double x1)
-{
-    double worst = 0;
-    for (nof_idx p = 0; p < m->np; p++) {
-        int on_from = 0;
-        for (nof_idx j = 0; j < m->nb; j++)
-            on_from |= m->bmarker[j] == from && (m->bverts[2 * j] == p || m->bverts[2 * j + 1] == p);
-        const double *xp = m->xyz + 2 * p;
-        if (!on_from || xp[0] < x0 || xp[0] > x1)
-            continue;
-        double best = HUGE_VAL, foot[2] = {0, 0};
-        for (nof_idx j = 0; j < m->nb; j++) {
-            if (m->bmarker[j] != to)
-                continue;
-            double q[2];
-            thin_closest_on_segment(m->xyz + 2 * m->bverts[2 * j], m->xyz + 2 * m->bverts[2 * j + 1],
-                                    xp, q);
-            const double d = hypot(q[0] - xp[0], q[1] - xp[1]);
-            if (d < best) {
-                best = d;
-                foot[0] = q[0];
-                foot[1] = q[1];
-            }
-        }
-        double nearest = HUGE_VAL;
-        for (nof_idx j = 0; j < m->nb; j++)
-            if (m->bmarker[j] == to)
-                for (int k = 0; k < 2; k++) {
-                    const double *v = m->xyz + 2 * m->bverts[2 * j + k];
-                    nearest = fmin(nearest, hypot(v[0] - foot[0], v[1] - foot[1]));
-                }
-        worst = fmax(worst, nearest);
-    }
-    return worst;
-}
-
-/* Largest distance of a point of mesh a with marker mk from the polyline of marker mk
- * in mesh b. */
-static double face_distance(const nof_mesh *a, const nof_mesh *b, int mk)
-{
-    double worst = 0;
-    for (nof_idx i = 0; i < a->nb; i++) {
-        if (a->bmarker[i] != mk)
-            continue;
-        for (int k = 0; k < 2; k++) {
-            const double *p = a->xyz + 2 * a->bverts[2 * i + k];
-            double best = HUGE_VAL;
-            for (nof_idx j = 0; j < b->nb; j++) {
-                if (b->bmarker[j] != mk)
-                    continue;
-                double q[2];
-                thin_closest_on_segment(b->xyz + 2 * b->bverts[2 * j], b->xyz + 2 * b->bverts[2 * j + 1],
-                                        p, q);
-                best = fmin(best, hypot(q[0] - p[0], q[1] - p[1]));
-            }
-            worst = fmax(worst, best);
-        }
-    }
-    return worst;
-}
-
 static int count_marker_points(const nof_mesh *m, int mk)
 {
     char *on = calloc((size_t)m->np, 1);
@@ -185,17 +122,17 @@ static void test_flat_layer_matches(void **state)
     nof_mesh *m = sandwich(2, 5, xs, flat_source, 5, xt, flat_target, 0.005);
     discretise(m, thin_sizing);
     nof_mesh *before = nof_mesh_clone(m);
-    assert_true(worst_partner_offset(m, M_SOURCE, M_TARGET, 0.01, 1.99) > 1e-3);
+    assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, 0.01, 1.99, 0.01, NULL) > 1e-3);
     char msg[1024];
     assert_int_equal(support_run(nof_plugin_entry(), NULL, thin_sizing, m, msg, sizeof msg), 0);
     assert_int_equal(support_pslg_conflicts(m), 0);
     assert_int_equal(support_grid_consistent(before, m), 0);
     /* every source point has its partner straight above it, and the faces did not move */
-    assert_true(worst_partner_offset(m, M_SOURCE, M_TARGET, 0, 2) < 1e-12);
-    assert_true(worst_partner_offset(m, M_TARGET, M_SOURCE, 0, 2) < 1e-12);
+    assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, 0, 2, 0.01, NULL) < 1e-12);
+    assert_true(support_partner_offset(m, M_TARGET, M_SOURCE, 0, 2, 0.01, NULL) < 1e-12);
     assert_int_equal(count_marker_points(m, M_SOURCE), count_marker_points(m, M_TARGET));
-    assert_true(face_distance(m, before, M_TARGET) < 1e-15);
-    assert_true(face_distance(before, m, M_TARGET) < 1e-15);
+    assert_true(support_face_distance(m, before, M_TARGET) < 1e-15);
+    assert_true(support_face_distance(before, m, M_TARGET) < 1e-15);
     assert_true(support_max_neighbour_ratio(m) <= 2 * (1 + 1e-12));
     /* the source face is untouched */
     assert_int_equal(count_marker_points(m, M_SOURCE), count_marker_points(before, M_SOURCE));
@@ -217,8 +154,8 @@ static void test_flat_layer_keeps_inputs(void **state)
                      0);
     assert_int_equal(support_inputs_kept(before, m), 0);
     assert_int_equal(support_pslg_conflicts(m), 0);
-    assert_true(worst_partner_offset(m, M_SOURCE, M_TARGET, 0, 2) < 1e-12);
-    assert_true(worst_partner_offset(m, M_TARGET, M_SOURCE, 0, 2) < 1e-12);
+    assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, 0, 2, 0.01, NULL) < 1e-12);
+    assert_true(support_partner_offset(m, M_TARGET, M_SOURCE, 0, 2, 0.01, NULL) < 1e-12);
     nof_mesh_free(before);
     nof_mesh_free(m);
 }
@@ -251,10 +188,10 @@ static void test_concentric_arcs(void **state)
     assert_true(dev > 0 && dev <= 0.001);
     assert_int_equal(support_pslg_conflicts(m), 0);
     /* partners within a small fraction of the spacing; geometry within deviationdist */
-    assert_true(worst_partner_offset(m, M_SOURCE, M_TARGET, 0.02, 1.98) < 1e-4);
-    assert_true(face_distance(before, m, M_TARGET) <= 0.001);
-    assert_true(face_distance(m, before, M_TARGET) <= 0.001);
-    assert_true(face_distance(m, before, M_SOURCE) < 1e-12);
+    assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, 0.02, 1.98, 0.01, NULL) < 1e-4);
+    assert_true(support_face_distance(before, m, M_TARGET) <= 0.001);
+    assert_true(support_face_distance(m, before, M_TARGET) <= 0.001);
+    assert_true(support_face_distance(m, before, M_SOURCE) < 1e-12);
     nof_mesh_free(before);
     nof_mesh_free(m);
 }
@@ -278,7 +215,7 @@ static void test_deviation_limit_keeps_bends(void **state)
     char msg[1024];
     assert_int_equal(support_run(nof_plugin_entry(), NULL, sizing, m, msg, sizeof msg), 0);
     assert_int_equal(support_inputs_kept(before, m), 0);
-    assert_true(face_distance(before, m, M_TARGET) < 1e-12);
+    assert_true(support_face_distance(before, m, M_TARGET) < 1e-12);
     assert_int_equal(support_pslg_conflicts(m), 0);
     nof_mesh_free(before);
     nof_mesh_free(m);
