@@ -47,6 +47,8 @@ int dt2_import_mesh(const nof_mesh *m, uint32_t flags, nof_dt2 **out, char *msg,
 int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags);
 
 int dt2_check(const nof_dt2 *dt, int check_delaunay);
+int dt2_insert_on_edge(nof_dt2 *dt, nof_idx a, nof_idx b, const double *xy,
+                       nof_dt2_insert_info *info);
 
 /* The table handed to plugins. */
 extern const struct nof_dt2_api nof_dt2_table;

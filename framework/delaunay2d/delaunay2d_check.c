@@ -107,4 +107,5 @@ const struct nof_dt2_api nof_dt2_table = {
     .import_mesh = dt2_import_mesh,
     .export_mesh = dt2_export_mesh,
     .check = dt2_check,
+    .insert_on_edge = dt2_insert_on_edge,
 };

@@ -613,6 +613,40 @@ int dt2_insert(nof_dt2 *dt, const double *xy, nof_idx hint, nof_dt2_insert_info 
     return rc;
 }
 
+int dt2_insert_on_edge(nof_dt2 *dt, nof_idx a, nof_idx b, const double *xy,
+                       nof_dt2_insert_info *info)
+{
+    nof_idx h = dt2_find_edge(dt, a, b);
+    if (h < 0)
+        return dt2_fail(dt, NOF_EINVAL, "insert_on_edge: %d-%d is not an edge", (int)a, (int)b);
+    if (!isfinite(xy[0]) || !isfinite(xy[1]))
+        return dt2_fail(dt, NOF_EGEOM, "insert_on_edge: point (%g, %g) is not finite", xy[0], xy[1]);
+    /* the triangles (apex, a, p), (apex, p, b) of a finite apex must be positive; beside
+     * the vertex at infinity any position is valid (the flips that follow restore the
+     * hull's convexity) */
+    const double *pa = dt2_xy(dt, a), *pb = dt2_xy(dt, b);
+    nof_idx c = dt->tv[h], d = dt->tv[dt->tn[h]];
+    int ok = 1;
+    if (c >= 0)
+        ok = nof_orient2d(dt2_xy(dt, c), pa, xy) > 0 && nof_orient2d(dt2_xy(dt, c), xy, pb) > 0;
+    if (ok && d >= 0)
+        ok = nof_orient2d(dt2_xy(dt, d), pb, xy) > 0 && nof_orient2d(dt2_xy(dt, d), xy, pa) > 0;
+    if (!ok)
+        return dt2_fail(dt, NOF_EGEOM, "insert_on_edge: (%.17g, %.17g) does not split edge %d-%d",
+                        xy[0], xy[1], (int)a, (int)b);
+    int rc = dt2_reserve_vertices(dt, dt->nv + 1);
+    if (rc)
+        return rc;
+    nof_idx v = dt->nv++;
+    dt->xy[2 * v] = xy[0];
+    dt->xy[2 * v + 1] = xy[1];
+    dt->vtri[v] = NOF_NONE;
+    rc = dt2_insert_located(dt, v, h, NOF_DT2_ON_EDGE, info);
+    if (rc)
+        dt->nv--;
+    return rc;
+}
+
 /* ---- flips and locks ---- */
 
 int dt2_flip(nof_dt2 *dt, nof_idx h)

@@ -171,49 +171,74 @@ static int exported(const nof_dt2 *dt, nof_idx t)
     return !dt2_tri_is_infinite(dt, t) && (!dt->tlabel || dt->tlabel[t] != NOF_NONE);
 }
 
+/* One exported sub-segment and its sort key: the parent entity, then the position along
+ * it, so the entities keep the order of the entities they came from. */
+typedef struct bnd_rec {
+    int64_t parent;     /* tag, or nb_old + k for pure constraints (slot order) */
+    double along;       /* (a - parent start) . (parent direction), for ordering only */
+    nof_idx a, b;
+    int32_t marker, left, right;
+    uint32_t flags;
+} bnd_rec;
+
+static int cmp_bnd(const void *x, const void *y)
+{
+    const bnd_rec *p = x, *q = y;
+    if (p->parent != q->parent)
+        return p->parent < q->parent ? -1 : 1;
+    return (p->along > q->along) - (p->along < q->along);
+}
+
 static int export_boundary(const nof_dt2 *dt, nof_mesh *m)
 {
     nof_idx n = dt2_locked_edges(dt, NULL, NULL, 0), nb_old = m->nb;
-    nof_idx *ab = nof_xrealloc_array(NULL, 2 * (size_t)(n + 1), sizeof *ab);
-    int32_t *info = nof_xrealloc_array(NULL, 4 * (size_t)(n + 1), sizeof *info);
-    int rc = ab && info ? 0 : NOF_ENOMEM;
+    bnd_rec *r = nof_xrealloc_array(NULL, (size_t)(n + 1), sizeof *r);
+    if (!r)
+        return dt2_fail(dt, NOF_ENOMEM, "export_mesh: out of memory");
     nof_idx k = 0;
-    for (nof_idx h = 0; h < 3 * dt->nt && rc == 0; h++) {
+    for (nof_idx h = 0; h < 3 * dt->nt; h++) {
         if ((dt->hf[h] & (HF_LOCKED | HF_FORWARD)) != (HF_LOCKED | HF_FORWARD))
             continue;
         int i = (int)(h % 3);
         nof_idx t = h / 3, o = dt->tn[h] / 3;
         int32_t tag = dt->etag[h];
-        ab[2 * k] = dt->tv[3 * t + dt2_next(i)];
-        ab[2 * k + 1] = dt->tv[3 * t + dt2_prev(i)];
+        bnd_rec *e = &r[k];
+        e->a = dt->tv[3 * t + dt2_next(i)];
+        e->b = dt->tv[3 * t + dt2_prev(i)];
         if (tag >= 0 && tag < nb_old) {
-            info[4 * k] = m->bmarker[tag];
-            info[4 * k + 1] = m->bregion[2 * tag];
-            info[4 * k + 2] = m->bregion[2 * tag + 1];
-            info[4 * k + 3] = (int32_t)m->bflags[tag];
+            const double *p0 = m->xyz + 2 * (size_t)m->bverts[2 * tag];
+            const double *p1 = m->xyz + 2 * (size_t)m->bverts[2 * tag + 1];
+            const double *pa = dt2_xy(dt, e->a);
+            e->parent = tag;
+            e->along = (pa[0] - p0[0]) * (p1[0] - p0[0]) + (pa[1] - p0[1]) * (p1[1] - p0[1]);
+            e->marker = m->bmarker[tag];
+            e->left = m->bregion[2 * tag];
+            e->right = m->bregion[2 * tag + 1];
+            e->flags = m->bflags[tag];
         } else {
-            info[4 * k] = NOF_NONE;
-            info[4 * k + 1] = exported(dt, t) ? dt2_tri_label(dt, t) : NOF_NONE;
-            info[4 * k + 2] = exported(dt, o) ? dt2_tri_label(dt, o) : NOF_NONE;
-            info[4 * k + 3] = (int32_t)NOF_BF_LOCKED;
+            e->parent = (int64_t)nb_old + k;
+            e->along = 0;
+            e->marker = NOF_NONE;
+            e->left = exported(dt, t) ? dt2_tri_label(dt, t) : NOF_NONE;
+            e->right = exported(dt, o) ? dt2_tri_label(dt, o) : NOF_NONE;
+            e->flags = NOF_BF_LOCKED;
         }
         k++;
     }
-    if (rc == 0)
-        rc = nof_mesh_reserve(m, m->np, n, m->ne, m->ncell, m->ncellv);
+    qsort(r, (size_t)n, sizeof *r, cmp_bnd);
+    int rc = nof_mesh_reserve(m, m->np, n, m->ne, m->ncell, m->ncellv);
     if (rc == 0) {
         for (nof_idx j = 0; j < n; j++) {
-            m->bverts[2 * j] = ab[2 * j];
-            m->bverts[2 * j + 1] = ab[2 * j + 1];
-            m->bmarker[j] = info[4 * j];
-            m->bregion[2 * j] = info[4 * j + 1];
-            m->bregion[2 * j + 1] = info[4 * j + 2];
-            m->bflags[j] = (uint32_t)info[4 * j + 3];
+            m->bverts[2 * j] = r[j].a;
+            m->bverts[2 * j + 1] = r[j].b;
+            m->bmarker[j] = r[j].marker;
+            m->bregion[2 * j] = r[j].left;
+            m->bregion[2 * j + 1] = r[j].right;
+            m->bflags[j] = r[j].flags;
         }
         m->nb = n;
     }
-    free(ab);
-    free(info);
+    free(r);
     return rc ? dt2_fail(dt, rc, "export_mesh: out of memory") : 0;
 }
 

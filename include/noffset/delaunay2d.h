@@ -226,6 +226,16 @@ typedef struct nof_dt2_api {
      * check_delaunay also every unlocked edge locally Delaunay.  0 or NOF_EALGO with the
      * first problem in error(dt). */
     int (*check)(const nof_dt2 *dt, int check_delaunay);
+
+    /* ---- since 1.0: splitting an edge at a computed point ---- */
+    /* Inserts a new vertex at xy and makes it split the existing edge a-b topologically
+     * (a locked edge stays locked in both pieces, as in insert), then restores the
+     * constrained Delaunay property.  For a point computed on the segment (a midpoint, a
+     * projection) that rounding moved off the exact line.  NOF_EGEOM when the four new
+     * triangles would not all be counter-clockwise (xy too far from the edge) or xy is a
+     * vertex; NOF_EINVAL when a-b is no edge. */
+    int (*insert_on_edge)(nof_dt2 *dt, nof_idx a, nof_idx b, const double *xy,
+                          nof_dt2_insert_info *info);
 } nof_dt2_api;
 
 #endif

@@ -599,6 +599,44 @@ static void test_diametral_search(void **state)
     free(xy);
 }
 
+/* Midpoints of a slanted constraint are rarely exactly on it: insert_on_edge splits the
+ * edge topologically anyway; repeated splitting keeps a locked chain. */
+static void test_insert_on_edge(void **state)
+{
+    (void)state;
+    double q[] = {0, 0, 3, 1, 1, 3, 0.3, 2.9, 2.5, -1};
+    nof_dt2 *dt = build(q, 5);
+    int rc0 = dt2_insert_segment(dt, 0, 2, 4);
+    if (rc0)
+        fail_msg("%s", dt2_error(dt));
+    nof_idx a = 0, b = 2;
+    for (int k = 0; k < 30; k++) {
+        const double *pa = dt2_vertex_xy(dt, a), *pb = dt2_vertex_xy(dt, b);
+        double mid[2] = {pa[0] + (pb[0] - pa[0]) / 3, pa[1] + (pb[1] - pa[1]) / 3};
+        nof_dt2_insert_info info;
+        int rc = dt2_insert_on_edge(dt, a, b, mid, &info);
+        if (rc) /* the segment became too short for a third of it to be representable */
+            break;
+        assert_int_equal(info.split_a, a);
+        assert_int_equal(info.split_b, b);
+        assert_int_equal(info.split_tag, 4);
+        assert_true(has_locked_edge(dt, a, info.vertex, 4));
+        assert_true(has_locked_edge(dt, info.vertex, b, 4));
+        b = info.vertex;
+        assert_consistent(dt, 1);
+    }
+    assert_int_equal(dt2_locked_edges(dt, NULL, NULL, 0) >= 20, 1);
+    double far[2] = {2.5, 2.5};
+    assert_int_equal(dt2_insert_on_edge(dt, 0, 2, far, NULL), NOF_EINVAL); /* no longer an edge */
+    nof_idx h = dt2_find_edge(dt, 1, 2);
+    assert_true(h >= 0);
+    assert_int_equal(dt2_insert_on_edge(dt, 1, 2, q + 4, NULL), NOF_EGEOM); /* a vertex itself */
+    /* hull edge 1-2: a point slightly outside still splits it (flips restore convexity) */
+    assert_int_equal(dt2_insert_on_edge(dt, 1, 2, far, NULL), 0);
+    assert_consistent(dt, 1);
+    dt2_destroy(dt);
+}
+
 static void test_table(void **state)
 {
     (void)state;
@@ -630,6 +668,7 @@ int main(void)
         cmocka_unit_test(test_labels_and_export),
         cmocka_unit_test(test_import_errors),
         cmocka_unit_test(test_diametral_search),
+        cmocka_unit_test(test_insert_on_edge),
         cmocka_unit_test(test_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
