@@ -21,12 +21,11 @@ nof_dt3 *nof_dt3_create(void)
 
 static void free_tets(nof_dt3 *dt)
 {
-    free(dt->tv);
-    free(dt->tn);
-    free(dt->stamp);
-    free(dt->tflags);
+    dt3_big_free(dt->tt);
+    dt3_big_free(dt->stamp);
+    dt3_big_free(dt->tflags);
     free(dt->treg);
-    dt->tv = dt->tn = NULL;
+    dt->tt = NULL;
     dt->stamp = NULL;
     dt->tflags = NULL;
     dt->treg = NULL;
@@ -45,11 +44,10 @@ void nof_dt3_destroy(nof_dt3 *dt)
     free_tets(dt);
     free(dt->xyz);
     free(dt->vtet);
+    free(dt->ext);
+    free(dt->intl);
     free(dt->cav);
     free(dt->bf);
-    free(dt->hkey);
-    free(dt->hval);
-    free(dt->hused);
     free(dt->split);
     free(dt);
 }
@@ -61,7 +59,7 @@ nof_idx nof_dt3_tet_slots(const nof_dt3 *dt) { return dt->nslots; }
 
 const double *nof_dt3_point(const nof_dt3 *dt, nof_idx i)
 {
-    return i >= 0 && i < dt->np ? dt3_xyz(dt, i) : NULL;
+    return i >= 0 && i < dt->np ? dt3_xyz(dt, dt->intl[i]) : NULL;
 }
 
 int nof_dt3_tet(const nof_dt3 *dt, nof_idx t, nof_idx v[4], nof_idx n[4], uint32_t *lockbits)
@@ -70,9 +68,9 @@ int nof_dt3_tet(const nof_dt3 *dt, nof_idx t, nof_idx v[4], nof_idx n[4], uint32
         return NOF_EINVAL;
     for (int f = 0; f < 4; f++) {
         if (v)
-            v[f] = dt->tv[4 * (size_t)t + f];
+            v[f] = dt->ext[DT3_V(dt, t)[f]];
         if (n) {
-            nof_idx c = dt->tn[4 * (size_t)t + f];
+            nof_idx c = DT3_NF(dt, t, f);
             n[f] = c != NOF_NONE && dt3_is_ghost(dt, c >> 2) ? NOF_NONE : c;
         }
     }
@@ -98,48 +96,48 @@ static int collinear(const double *a, const double *b, const double *c)
     return 1;
 }
 
-/* The first tetrahedron and its four ghosts, from the first four points of `order` that
- * span space.  *used receives the positions in order[] of the four points. */
-static int start_triangulation(nof_dt3 *dt, const nof_idx *order, nof_idx n, nof_idx base,
-                               nof_idx used[4])
+/* The first tetrahedron and its four ghosts, from the first four of the points
+ * base .. base+n-1 (internal ids, in insertion order) that span space.  used[] receives
+ * their offsets. */
+static int start_triangulation(nof_dt3 *dt, nof_idx base, nof_idx n, nof_idx used[4])
 {
     nof_idx k0 = 0, k1 = NOF_NONE, k2 = NOF_NONE, k3 = NOF_NONE;
-    const double *a = dt3_xyz(dt, base + order[k0]);
+    const double *a = dt3_xyz(dt, base + k0);
     for (nof_idx k = 1; k < n && k1 == NOF_NONE; k++)
-        if (!same_point(a, dt3_xyz(dt, base + order[k])))
+        if (!same_point(a, dt3_xyz(dt, base + k)))
             k1 = k;
     if (k1 == NOF_NONE)
         return nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: all points coincide");
-    const double *b = dt3_xyz(dt, base + order[k1]);
+    const double *b = dt3_xyz(dt, base + k1);
     for (nof_idx k = k1 + 1; k < n && k2 == NOF_NONE; k++)
-        if (!collinear(a, b, dt3_xyz(dt, base + order[k])))
+        if (!collinear(a, b, dt3_xyz(dt, base + k)))
             k2 = k;
     if (k2 == NOF_NONE)
         return nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: all points are collinear");
-    const double *c = dt3_xyz(dt, base + order[k2]);
+    const double *c = dt3_xyz(dt, base + k2);
     double o = 0;
     for (nof_idx k = k2 + 1; k < n && k3 == NOF_NONE; k++)
-        if ((o = nof_orient3d(a, b, c, dt3_xyz(dt, base + order[k]))) != 0)
+        if ((o = nof_orient3d(a, b, c, dt3_xyz(dt, base + k))) != 0)
             k3 = k;
     if (k3 == NOF_NONE)
         return nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: all points are coplanar");
     int rc = dt3_reserve_slots(dt, 5);
     if (rc)
         return rc;
-    nof_idx v[4] = {base + order[k0], base + order[k1], base + order[k2], base + order[k3]};
+    nof_idx v[4] = {base + k0, base + k1, base + k2, base + k3};
     if (o < 0) {
         nof_idx t = v[0];
         v[0] = v[1];
         v[1] = t;
     }
     nof_idx t0 = dt3_new_slot(dt);
-    memcpy(dt->tv, v, sizeof v);
+    memcpy(DT3_V(dt, t0), v, sizeof v);
     nof_idx slots[5] = {t0};
     for (int f = 0; f < 4; f++) {
         /* the ghost over face f: INF in place of v[f], two others swapped so that a point
          * beyond the face in place of INF makes it positive */
         nof_idx g = dt3_new_slot(dt);
-        nof_idx *w = dt->tv + 4 * (size_t)g;
+        nof_idx *w = DT3_V(dt, g);
         memcpy(w, v, sizeof v);
         w[f] = DT3_INF;
         int i = (f + 1) & 3, j = (f + 2) & 3;
@@ -152,8 +150,6 @@ static int start_triangulation(nof_dt3 *dt, const nof_idx *order, nof_idx n, nof
     static const nof_idx none_out[1] = {NOF_NONE};
     static const uint32_t none_lock[1] = {0};
     dt3_link_faces(dt, slots, 5, none_key, none_out, none_lock, 0);
-    for (int i = 0; i < 4; i++)
-        dt->vtet[v[i]] = t0;
     dt->nfinite = 1;
     dt->nghost = 4;
     dt->hint = t0;
@@ -174,7 +170,7 @@ static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
         return rc;
     *merged = ip;
     if (!dt3_is_ghost(dt, t)) {
-        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        const nof_idx *v = DT3_V(dt, t);
         for (int i = 0; i < 4; i++)
             if (same_point(p, dt3_xyz(dt, v[i]))) {
                 *merged = v[i];
@@ -190,7 +186,7 @@ static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
     for (size_t k = 0; k < dt->ncav; k++) {
         nof_idx c = dt->cav[k];
         for (int f = 0; f < 4; f++) {
-            nof_idx n = dt->tn[4 * (size_t)c + f] >> 2;
+            nof_idx n = DT3_NF(dt, c, f) >> 2;
             uint32_t s = dt->stamp[n];
             if (s == in || s == out)
                 continue;
@@ -244,28 +240,31 @@ int nof_dt3_insert_points(nof_dt3 *dt, const double *xyz, nof_idx n, nof_idx *me
         free(order);
         return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory");
     }
-    memcpy(dt->xyz + 3 * (size_t)base, xyz, 3 * (size_t)n * sizeof *xyz);
-    for (nof_idx i = 0; i < n; i++)
-        dt->vtet[base + i] = NOF_NONE;
+    /* store the points in insertion order (memory locality of the cavities) */
+    for (nof_idx k = 0; k < n; k++) {
+        nof_idx i = base + k, e = base + order[k];
+        memcpy(dt->xyz + 3 * (size_t)i, xyz + 3 * (size_t)order[k], 3 * sizeof *xyz);
+        dt->ext[i] = e;
+        dt->intl[e] = i;
+        dt->vtet[i] = NOF_NONE;
+    }
     dt->np = base + n;
+    dt->vtet_valid = 0; /* Bowyer-Watson does not maintain it */
     nof_idx used[4] = {NOF_NONE, NOF_NONE, NOF_NONE, NOF_NONE};
-    if (dt->nfinite == 0 && (rc = start_triangulation(dt, order, n, base, used))) {
+    if (dt->nfinite == 0 && (rc = start_triangulation(dt, base, n, used))) {
         dt->np = base;
         free(order);
         return rc;
     }
     /* about 6.7 tetrahedra per point in random sets: reserve once, grow if needed */
-    if (dt3_reserve_slots(dt, dt->nslots + (nof_idx)((double)n * 6.9) + 64)) {
+    if (dt3_reserve_slots(dt, dt->nslots + (nof_idx)((double)n * 6.9) + 64))
         nof_error_clear(&dt->err); /* growing on demand is still possible */
-    }
     for (nof_idx k = 0; k < n && !rc; k++) {
-        nof_idx id = base + order[k], m = id;
-        if (k == used[0] || k == used[1] || k == used[2] || k == used[3])
-            ;
-        else
+        nof_idx id = base + k, m = id;
+        if (k != used[0] && k != used[1] && k != used[2] && k != used[3])
             rc = insert_delaunay(dt, id, &m);
         if (merged)
-            merged[order[k]] = m;
+            merged[order[k]] = dt->ext[m];
     }
     free(order);
     return rc;
@@ -283,7 +282,7 @@ int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
     if (nof_mesh_reserve(m, dt->np, m->nb, dt->nfinite, m->ncell, m->ncellv))
         return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for the mesh");
     for (nof_idx i = m->np; i < dt->np; i++)
-        if (nof_mesh_add_point(m, dt3_xyz(dt, i), NOF_LAYER_NONE, NOF_NONE, NOF_PF_STEINER, NULL))
+        if (nof_mesh_add_point(m, dt3_xyz(dt, dt->intl[i]), NOF_LAYER_NONE, NOF_NONE, NOF_PF_STEINER, NULL))
             return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for the mesh");
     /* the stamps are borrowed as the slot -> element map */
     nof_idx ne = 0;
@@ -298,8 +297,8 @@ int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
         if (e == UINT32_MAX)
             continue;
         for (int f = 0; f < 4; f++) {
-            m->elem[4 * (size_t)e + f] = dt->tv[4 * (size_t)t + f];
-            nof_idx c = dt->tn[4 * (size_t)t + f];
+            m->elem[4 * (size_t)e + f] = dt->ext[DT3_V(dt, t)[f]];
+            nof_idx c = DT3_NF(dt, t, f);
             nof_idx a = NOF_NONE;
             if (c != NOF_NONE && dt->stamp[c >> 2] != UINT32_MAX)
                 a = (nof_idx)(4 * dt->stamp[c >> 2] + (uint32_t)(c & 3));
@@ -336,7 +335,7 @@ static int build_adjacency(nof_dt3 *dt)
     if (!r)
         return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory");
     for (size_t c = 0; c < nf; c++) {
-        const nof_idx *v = dt->tv + 4 * (c >> 2);
+        const nof_idx *v = DT3_V(dt, c >> 2);
         nof_idx w[3];
         int n = 0;
         for (int i = 0; i < 4; i++)
@@ -347,7 +346,7 @@ static int build_adjacency(nof_dt3 *dt)
         if (w[0] > w[1]) { nof_idx t = w[0]; w[0] = w[1]; w[1] = t; }
         memcpy(r[c].s, w, sizeof w);
         r[c].code = (nof_idx)c;
-        dt->tn[c] = NOF_NONE;
+        DT3_N(dt, c) = NOF_NONE;
     }
     qsort(r, nf, sizeof *r, cmp_face);
     int rc = 0;
@@ -356,8 +355,8 @@ static int build_adjacency(nof_dt3 *dt)
         while (j < nf && !memcmp(r[j].s, r[i].s, sizeof r[i].s))
             j++;
         if (j - i == 2) {
-            dt->tn[r[i].code] = r[i + 1].code;
-            dt->tn[r[i + 1].code] = r[i].code;
+            DT3_N(dt, r[i].code) = r[i + 1].code;
+            DT3_N(dt, r[i + 1].code) = r[i].code;
         } else if (j - i > 2)
             rc = nof_error_set(&dt->err, NOF_EGEOM,
                                "delaunay3d: face (%d, %d, %d) is shared by %d tetrahedra",
@@ -385,8 +384,11 @@ int nof_dt3_from_mesh(nof_dt3 *dt, const nof_mesh *m)
         return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory");
     memcpy(dt->xyz, m->xyz, 3 * (size_t)m->np * sizeof *dt->xyz);
     dt->np = m->np;
-    for (nof_idx i = 0; i < m->np; i++)
+    for (nof_idx i = 0; i < m->np; i++) {
         dt->vtet[i] = NOF_NONE;
+        dt->ext[i] = dt->intl[i] = i;
+    }
+    dt->vtet_valid = 1;
     for (nof_idx t = 0; t < m->ne; t++) {
         const nof_idx *v = m->elem + 4 * (size_t)t;
         for (int i = 0; i < 4; i++)
@@ -398,7 +400,7 @@ int nof_dt3_from_mesh(nof_dt3 *dt, const nof_mesh *m)
                          dt3_xyz(dt, v[3])) <= 0)
             return nof_error_set(&dt->err, NOF_EGEOM,
                                  "delaunay3d: tetrahedron %d is not positive", (int)t);
-        memcpy(dt->tv + 4 * (size_t)t, v, 4 * sizeof *v);
+        memcpy(DT3_V(dt, t), v, 4 * sizeof *v);
         dt->tflags[t] = (uint8_t)(m->elock[t] & DT3_LOCKS);
         dt->stamp[t] = 0;
         dt->treg[t] = m->eregion[t];
@@ -408,11 +410,12 @@ int nof_dt3_from_mesh(nof_dt3 *dt, const nof_mesh *m)
     dt->nslots = m->ne;
     dt->nfinite = m->ne;
     if (m->adj_valid)
-        memcpy(dt->tn, m->adj, 4 * (size_t)m->ne * sizeof *dt->tn);
+        for (size_t c = 0; c < 4 * (size_t)m->ne; c++)
+            DT3_N(dt, c) = m->adj[c];
     else if ((rc = build_adjacency(dt)))
         return rc;
     for (size_t c = 0; c < 4 * (size_t)m->ne; c++)
-        if (dt->tn[c] == NOF_NONE)
+        if (DT3_N(dt, c) == NOF_NONE)
             dt->has_boundary = 1;
     dt->hint = m->ne > 0 ? 0 : NOF_NONE;
     return 0;
@@ -467,6 +470,7 @@ int nof_dt3_locate(nof_dt3 *dt, const double *x, nof_idx *tet)
 static int find_in_star(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, nof_idx *tet)
 {
     *tet = NOF_NONE;
+    dt3_build_vtet(dt);
     if (a < 0 || a >= dt->np || dt->vtet[a] == NOF_NONE)
         return 0;
     dt3_bump_stamp(dt);
@@ -479,7 +483,7 @@ static int find_in_star(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, nof_idx *t
     dt->stamp[t0] = in;
     for (size_t k = 0; k < dt->ncav; k++) {
         nof_idx t = dt->cav[k];
-        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        const nof_idx *v = DT3_V(dt, t);
         int hb = 0, hc = c == NOF_NONE;
         for (int i = 0; i < 4; i++) {
             hb |= v[i] == b;
@@ -492,7 +496,7 @@ static int find_in_star(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, nof_idx *t
         for (int f = 0; f < 4; f++) {
             if (v[f] == a)
                 continue;
-            nof_idx code = dt->tn[4 * (size_t)t + f];
+            nof_idx code = DT3_NF(dt, t, f);
             if (code == NOF_NONE || dt->stamp[code >> 2] == in)
                 continue;
             dt->stamp[code >> 2] = in;
@@ -504,9 +508,25 @@ static int find_in_star(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, nof_idx *t
     return 0;
 }
 
+/* Caller id -> internal id, NOF_NONE when out of range. */
+static nof_idx internal_id(const nof_dt3 *dt, nof_idx e)
+{
+    return e >= 0 && e < dt->np ? dt->intl[e] : NOF_NONE;
+}
+
+int dt3_find_edge(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx *tet)
+{
+    return find_in_star(dt, a, b, NOF_NONE, tet);
+}
+
 int nof_dt3_find_edge(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx *tet)
 {
     nof_error_clear(&dt->err);
+    *tet = NOF_NONE;
+    a = internal_id(dt, a);
+    b = internal_id(dt, b);
+    if (a == NOF_NONE || b == NOF_NONE)
+        return 0;
     return find_in_star(dt, a, b, NOF_NONE, tet);
 }
 
@@ -515,10 +535,15 @@ int nof_dt3_find_face(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, nof_idx *fac
     nof_error_clear(&dt->err);
     nof_idx t;
     *face = NOF_NONE;
+    a = internal_id(dt, a);
+    b = internal_id(dt, b);
+    c = internal_id(dt, c);
+    if (a == NOF_NONE || b == NOF_NONE || c == NOF_NONE)
+        return 0;
     int rc = find_in_star(dt, a, b, c, &t);
     if (rc || t == NOF_NONE)
         return rc;
-    const nof_idx *v = dt->tv + 4 * (size_t)t;
+    const nof_idx *v = DT3_V(dt, t);
     for (int f = 0; f < 4; f++)
         if (v[f] != a && v[f] != b && v[f] != c)
             *face = 4 * t + f;
@@ -534,7 +559,7 @@ static int set_lock(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, int on)
     if (face == NOF_NONE)
         return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: face (%d, %d, %d) is not in the "
                              "triangulation", (int)a, (int)b, (int)c);
-    nof_idx codes[2] = {face, dt->tn[face]};
+    nof_idx codes[2] = {face, DT3_N(dt, face)};
     for (int i = 0; i < 2; i++) {
         if (codes[i] == NOF_NONE)
             continue;
@@ -559,7 +584,7 @@ int nof_dt3_validate(nof_dt3 *dt, int delaunay, nof_idx *bad)
     for (nof_idx t = 0; t < dt->nslots; t++) {
         if (dt->tflags[t] & DT3_FREE)
             continue;
-        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        const nof_idx *v = DT3_V(dt, t);
         int ghost = dt3_is_ghost(dt, t);
         ghost ? ngh++ : nfin++;
         if (!ghost && nof_orient3d(dt3_xyz(dt, v[0]), dt3_xyz(dt, v[1]), dt3_xyz(dt, v[2]),
@@ -568,23 +593,23 @@ int nof_dt3_validate(nof_dt3 *dt, int delaunay, nof_idx *bad)
             nbad++;
         }
         for (int f = 0; f < 4; f++) {
-            nof_idx c = dt->tn[4 * (size_t)t + f];
+            nof_idx c = DT3_NF(dt, t, f);
             if (c == NOF_NONE)
                 continue;
             nof_idx u = c >> 2;
-            if (u >= dt->nslots || (dt->tflags[u] & DT3_FREE) || dt->tn[c] != 4 * t + f) {
+            if (u >= dt->nslots || (dt->tflags[u] & DT3_FREE) || DT3_N(dt, c) != 4 * t + f) {
                 nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: adjacency of %d face %d is not "
                               "symmetric", (int)t, f);
                 nbad++;
                 continue;
             }
             /* the shared face must have the same vertices, and the lock bit on both sides */
-            nof_idx apex = dt->tv[c];
+            nof_idx apex = DT3_VC(dt, c);
             int shared = 0;
             for (int i = 0; i < 4; i++)
                 for (int j = 0; j < 4; j++)
-                    if (i != f && dt->tv[4 * (size_t)u + j] == v[i] &&
-                        dt->tv[4 * (size_t)u + j] != apex)
+                    if (i != f && DT3_V(dt, u)[j] == v[i] &&
+                        DT3_V(dt, u)[j] != apex)
                         shared++;
             if (shared != 3 || (((dt->tflags[t] >> f) ^ (dt->tflags[u] >> (c & 3))) & 1u)) {
                 nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: face %d of %d does not match its "

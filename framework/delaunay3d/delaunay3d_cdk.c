@@ -22,7 +22,7 @@ static int push_split(nof_dt3 *dt, nof_idx t, int f)
     int k = 0;
     for (int i = 0; i < 4; i++)
         if (i != f)
-            s[k++] = dt->tv[4 * (size_t)t + i];
+            s[k++] = DT3_V(dt, t)[i];
     return 0;
 }
 
@@ -40,7 +40,7 @@ static int grow_cavity(nof_dt3 *dt, nof_idx ip, const double *x, nof_dt3_insert_
     for (size_t k = 0; k < dt->ncav; k++) {
         nof_idx c = dt->cav[k];
         for (int f = 0; f < 4; f++) {
-            nof_idx code = dt->tn[4 * (size_t)c + f];
+            nof_idx code = DT3_NF(dt, c, f);
             if (code == NOF_NONE)
                 continue;
             nof_idx n = code >> 2;
@@ -87,7 +87,7 @@ static int edge_swallowed(const nof_dt3 *dt, nof_idx t, nof_idx a, nof_idx b, co
 {
     const uint32_t in = dt->stamp_cur;
     nof_idx t0 = t, apex = NOF_NONE;
-    const nof_idx *v = dt->tv + 4 * (size_t)t;
+    const nof_idx *v = DT3_V(dt, t);
     for (int i = 0; i < 4 && apex == NOF_NONE; i++)
         if (v[i] != a && v[i] != b)
             apex = v[i];
@@ -97,7 +97,7 @@ static int edge_swallowed(const nof_dt3 *dt, nof_idx t, nof_idx a, nof_idx b, co
             return 0;
         if (*victim == NOF_NONE && !contains(dt, t, x))
             *victim = t;
-        v = dt->tv + 4 * (size_t)t;
+        v = DT3_V(dt, t);
         int leave = 0;
         nof_idx other = NOF_NONE;
         for (int i = 0; i < 4; i++) {
@@ -106,7 +106,7 @@ static int edge_swallowed(const nof_dt3 *dt, nof_idx t, nof_idx a, nof_idx b, co
             else if (v[i] != a && v[i] != b)
                 other = v[i];
         }
-        nof_idx code = dt->tn[4 * (size_t)t + leave];
+        nof_idx code = DT3_NF(dt, t, leave);
         if (code == NOF_NONE)
             return 0;
         t = code >> 2;
@@ -135,7 +135,7 @@ static void shrink_cavity(nof_dt3 *dt, const double *x, nof_dt3_insert_info *inf
                 if (dt->stamp[c] != in)
                     continue;
                 for (int f = 0; f < 4; f++) {
-                    nof_idx code = dt->tn[4 * (size_t)c + f];
+                    nof_idx code = DT3_NF(dt, c, f);
                     int inside = code != NOF_NONE && dt->stamp[code >> 2] == in;
                     int locked = (dt->tflags[c] >> f) & 1u;
                     if (inside && !locked)
@@ -159,9 +159,9 @@ static void shrink_cavity(nof_dt3 *dt, const double *x, nof_dt3_insert_info *inf
             nof_idx c = dt->cav[k];
             if (dt->stamp[c] != in)
                 continue;
-            const nof_idx *v = dt->tv + 4 * (size_t)c;
+            const nof_idx *v = DT3_V(dt, c);
             for (int f = 0; f < 4 && !removed; f++) {
-                nof_idx code = dt->tn[4 * (size_t)c + f];
+                nof_idx code = DT3_NF(dt, c, f);
                 if (!((dt->tflags[c] >> f) & 1u) || code == NOF_NONE || dt->stamp[code >> 2] != in)
                     continue;
                 for (int i = 0; i < 4 && !removed; i++)
@@ -217,11 +217,11 @@ int nof_dt3_cdk_insert(nof_dt3 *dt, const double *x, const nof_idx *seeds, int32
                 return nof_error_set(&dt->err, NOF_EINVAL,
                                      "delaunay3d: seed %d does not contain (%g, %g, %g)", (int)t,
                                      x[0], x[1], x[2]);
-        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        const nof_idx *v = DT3_V(dt, t);
         for (int j = 0; j < 4; j++) {
             const double *q = dt3_xyz(dt, v[j]);
             if (q[0] == x[0] && q[1] == x[1] && q[2] == x[2]) {
-                info->vertex = v[j];
+                info->vertex = dt->ext[v[j]];
                 info->duplicate = 1;
                 return 0;
             }
@@ -252,7 +252,7 @@ int nof_dt3_cdk_insert(nof_dt3 *dt, const double *x, const nof_idx *seeds, int32
     for (size_t k = 0; k < dt->ncav && !rc; k++) {
         nof_idx c = dt->cav[k];
         for (int f = 0; f < 4 && !rc; f++) {
-            nof_idx code = dt->tn[4 * (size_t)c + f];
+            nof_idx code = DT3_NF(dt, c, f);
             int locked = (dt->tflags[c] >> f) & 1u;
             if (code != NOF_NONE && dt->stamp[code >> 2] == in) {
                 if (locked && c < (code >> 2)) {
@@ -278,6 +278,6 @@ int nof_dt3_cdk_insert(nof_dt3 *dt, const double *x, const nof_idx *seeds, int32
         return rc;
     }
     info->created = (int32_t)created;
-    info->vertex = ip;
+    info->vertex = dt->ext[ip];
     return 0;
 }

@@ -3,13 +3,14 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "delaunay3d/delaunay3d_impl.h"
 #include "predicates/predicates.h"
 
 int dt3_ghost_pos(const nof_dt3 *dt, nof_idx t)
 {
-    const nof_idx *v = dt->tv + 4 * (size_t)t;
+    const nof_idx *v = DT3_V(dt, t);
     for (int i = 0; i < 4; i++)
         if (v[i] == DT3_INF)
             return i;
@@ -19,6 +20,37 @@ int dt3_ghost_pos(const nof_dt3 *dt, nof_idx t)
 static int grow_array(void **p, size_t n, size_t size)
 {
     void *q = nof_xrealloc_array(*p, n, size);
+    if (!q)
+        return NOF_ENOMEM;
+    *p = q;
+    return 0;
+}
+
+#define DT3_HUGE (8u << 20)
+
+void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes)
+{
+    if (new_bytes < DT3_HUGE)
+        return realloc(p, new_bytes ? new_bytes : 1);
+    void *q;
+    if (posix_memalign(&q, 2u << 20, new_bytes))
+        return NULL;
+#ifdef MADV_HUGEPAGE
+    madvise(q, new_bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
+#endif
+    if (p)
+        memcpy(q, p, old_bytes < new_bytes ? old_bytes : new_bytes);
+    free(p);
+    return q;
+}
+
+void dt3_big_free(void *p) { free(p); }
+
+static int grow_big(void **p, size_t old_n, size_t n, size_t size)
+{
+    if (n > SIZE_MAX / size)
+        return NOF_ENOMEM;
+    void *q = dt3_big_realloc(*p, old_n * size, n * size);
     if (!q)
         return NOF_ENOMEM;
     *p = q;
@@ -39,10 +71,9 @@ int dt3_reserve_slots(nof_dt3 *dt, nof_idx want)
     if (n > INT32_MAX / 4)
         n = INT32_MAX / 4;
     if ((size_t)want > n ||
-        grow_array((void **)&dt->tv, 4 * n, sizeof *dt->tv) ||
-        grow_array((void **)&dt->tn, 4 * n, sizeof *dt->tn) ||
-        grow_array((void **)&dt->stamp, n, sizeof *dt->stamp) ||
-        grow_array((void **)&dt->tflags, n, sizeof *dt->tflags) ||
+        grow_big((void **)&dt->tt, 8 * (size_t)dt->cap, 8 * n, sizeof *dt->tt) ||
+        grow_big((void **)&dt->stamp, (size_t)dt->cap, n, sizeof *dt->stamp) ||
+        grow_big((void **)&dt->tflags, (size_t)dt->cap, n, sizeof *dt->tflags) ||
         (dt->treg && grow_array((void **)&dt->treg, n, sizeof *dt->treg)))
         return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for %zu tetrahedra", n);
     memset(dt->stamp + dt->cap, 0, (n - (size_t)dt->cap) * sizeof *dt->stamp);
@@ -64,7 +95,9 @@ int dt3_reserve_points(nof_dt3 *dt, nof_idx want)
     if (n > INT32_MAX)
         n = INT32_MAX;
     if (grow_array((void **)&dt->xyz, 3 * n, sizeof *dt->xyz) ||
-        grow_array((void **)&dt->vtet, n, sizeof *dt->vtet))
+        grow_array((void **)&dt->vtet, n, sizeof *dt->vtet) ||
+        grow_array((void **)&dt->ext, n, sizeof *dt->ext) ||
+        grow_array((void **)&dt->intl, n, sizeof *dt->intl))
         return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for %zu points", n);
     dt->np_cap = (nof_idx)n;
     return 0;
@@ -83,7 +116,30 @@ int dt3_add_point(nof_dt3 *dt, const double *x, nof_idx *id)
     nof_idx i = dt->np++;
     memcpy(dt->xyz + 3 * (size_t)i, x, 3 * sizeof *x);
     dt->vtet[i] = NOF_NONE;
+    dt->ext[i] = i; /* points added one by one keep equal internal and caller ids */
+    dt->intl[i] = i;
     *id = i;
+    return 0;
+}
+
+void dt3_set_vtet(nof_dt3 *dt, nof_idx t)
+{
+    const nof_idx *v = DT3_V(dt, t);
+    for (int i = 0; i < 4; i++)
+        if (v[i] != DT3_INF)
+            dt->vtet[v[i]] = t;
+}
+
+int dt3_build_vtet(nof_dt3 *dt)
+{
+    if (dt->vtet_valid)
+        return 0;
+    for (nof_idx i = 0; i < dt->np; i++)
+        dt->vtet[i] = NOF_NONE;
+    for (nof_idx t = 0; t < dt->nslots; t++)
+        if (!(dt->tflags[t] & DT3_FREE))
+            dt3_set_vtet(dt, t);
+    dt->vtet_valid = 1;
     return 0;
 }
 
@@ -91,7 +147,7 @@ nof_idx dt3_new_slot(nof_dt3 *dt)
 {
     nof_idx t = dt->free_head;
     if (t != NOF_NONE)
-        dt->free_head = dt->tn[4 * (size_t)t];
+        dt->free_head = DT3_NF(dt, t, 0);
     else
         t = dt->nslots++;
     dt->tflags[t] = 0;
@@ -102,7 +158,7 @@ nof_idx dt3_new_slot(nof_dt3 *dt)
 void dt3_free_slot(nof_dt3 *dt, nof_idx t)
 {
     dt->tflags[t] = DT3_FREE;
-    dt->tn[4 * (size_t)t] = dt->free_head;
+    DT3_NF(dt, t, 0) = dt->free_head;
     dt->free_head = t;
 }
 
@@ -117,7 +173,7 @@ void dt3_bump_stamp(nof_dt3 *dt)
 
 double dt3_orient_sub(const nof_dt3 *dt, nof_idx t, int f, const double *p)
 {
-    const nof_idx *v = dt->tv + 4 * (size_t)t;
+    const nof_idx *v = DT3_V(dt, t);
     const double *q[4];
     for (int i = 0; i < 4; i++)
         q[i] = i == f ? p : dt3_xyz(dt, v[i]);
@@ -125,7 +181,7 @@ double dt3_orient_sub(const nof_dt3 *dt, nof_idx t, int f, const double *p)
 }
 
 /* Insphere of the positive finite tetrahedron v with the lifting perturbation: the point
- * with the largest id is lifted the most.  If that is p, p moves outside; if it is vertex
+ * with the largest caller id is lifted the most.  If that is p, p moves outside; if it is vertex
  * k, the sphere bulges towards v[k]'s side of the opposite face, so p is inside when it is
  * on that side (the sign of the orientation with p in place of v[k]); when p lies in that
  * face's plane the next largest id decides.  Returns +1 inside, -1 outside; 0 only for a
@@ -137,7 +193,7 @@ static int insphere_perturbed(const nof_dt3 *dt, const nof_idx *v, nof_idx ip, c
     double s = nof_insphere(a, b, c, d, p);
     if (s != 0)
         return s > 0 ? 1 : -1;
-    nof_idx id[5] = {v[0], v[1], v[2], v[3], ip};
+    nof_idx id[5] = {dt->ext[v[0]], dt->ext[v[1]], dt->ext[v[2]], dt->ext[v[3]], dt->ext[ip]};
     int pos[5] = {0, 1, 2, 3, 4};
     for (int i = 1; i < 5; i++) /* insertion sort, largest id first */
         for (int j = i; j > 0 && id[pos[j]] > id[pos[j - 1]]; j--) {
@@ -168,12 +224,12 @@ int dt3_conflict(const nof_dt3 *dt, nof_idx t, nof_idx ip, const double *p)
 {
     int k = dt3_ghost_pos(dt, t);
     if (k < 0)
-        return insphere_perturbed(dt, dt->tv + 4 * (size_t)t, ip, p) > 0;
+        return insphere_perturbed(dt, DT3_V(dt, t), ip, p) > 0;
     double o = dt3_orient_sub(dt, t, k, p);
     if (o != 0)
         return o > 0;
-    nof_idx n = dt->tn[4 * (size_t)t + k] >> 2;
-    return insphere_perturbed(dt, dt->tv + 4 * (size_t)n, ip, p) > 0;
+    nof_idx n = DT3_NF(dt, t, k) >> 2;
+    return insphere_perturbed(dt, DT3_V(dt, n), ip, p) > 0;
 }
 
 /* p, coplanar with face f of finite t, lies in the closed triangle?  Decided in the
@@ -181,7 +237,7 @@ int dt3_conflict(const nof_dt3 *dt, nof_idx t, nof_idx ip, const double *p)
  * plane, so sidedness is preserved). */
 int dt3_point_in_face(const nof_dt3 *dt, nof_idx t, int f, const double *p)
 {
-    const nof_idx *v = dt->tv + 4 * (size_t)t;
+    const nof_idx *v = DT3_V(dt, t);
     const double *q[3];
     int n = 0;
     for (int i = 0; i < 4; i++)
@@ -218,77 +274,6 @@ int dt3_push_cav(nof_dt3 *dt, nof_idx t)
     return 0;
 }
 
-static int push_bface(nof_dt3 *dt, const dt3_bface *b)
-{
-    if (dt->nbf == dt->bf_cap) {
-        size_t n = dt->bf_cap ? 2 * dt->bf_cap : 64;
-        if (grow_array((void **)&dt->bf, n, sizeof *dt->bf))
-            return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory (cavity)");
-        dt->bf_cap = n;
-    }
-    dt->bf[dt->nbf++] = *b;
-    return 0;
-}
-
-/* ---- the edge table matching the new faces around P (open addressing) ---- */
-
-static int hash_reserve(nof_dt3 *dt, size_t nkeys)
-{
-    size_t want = 16;
-    while (want < 2 * nkeys)
-        want *= 2;
-    if (want > dt->hcap) {
-        uint64_t *k = calloc(want, sizeof *k);
-        nof_idx *v = malloc(want * sizeof *v);
-        if (!k || !v) {
-            free(k);
-            free(v);
-            return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory (edge table)");
-        }
-        free(dt->hkey);
-        free(dt->hval);
-        dt->hkey = k;
-        dt->hval = v;
-        dt->hcap = want;
-    }
-    if (dt->hused_cap < nkeys) {
-        if (grow_array((void **)&dt->hused, nkeys, sizeof *dt->hused))
-            return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory (edge table)");
-        dt->hused_cap = nkeys;
-    }
-    return 0;
-}
-
-static inline uint64_t edge_key(nof_idx a, nof_idx b)
-{
-    if (a > b) {
-        nof_idx t = a;
-        a = b;
-        b = t;
-    }
-    return ((uint64_t)(uint32_t)(a + 2) << 32) | (uint32_t)(b + 2);
-}
-
-/* Links face code `code` with the earlier face that has the same edge key, or files it. */
-static void hash_match(nof_dt3 *dt, uint64_t key, nof_idx code)
-{
-    size_t mask = dt->hcap - 1;
-    size_t h = (size_t)((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
-    while (dt->hkey[h]) {
-        if (dt->hkey[h] == key && dt->hval[h] != NOF_NONE) {
-            nof_idx other = dt->hval[h];
-            dt->tn[code] = other;
-            dt->tn[other] = code;
-            dt->hval[h] = NOF_NONE; /* matched: each edge borders exactly two new faces */
-            return;
-        }
-        h = (h + 1) & mask;
-    }
-    dt->hkey[h] = key;
-    dt->hval[h] = code;
-    dt->hused[dt->nhused++] = h;
-}
-
 static int split_has_edge(const nof_dt3 *dt, nof_idx a, nof_idx b)
 {
     for (size_t i = 0; i < dt->nsplit; i++) {
@@ -299,6 +284,43 @@ static int split_has_edge(const nof_dt3 *dt, nof_idx a, nof_idx b)
             return 1;
     }
     return 0;
+}
+
+/* While the cavity is being replaced, the neighbour field of each boundary face holds
+ * the index of its dt3_bface as DT3_MARK - index. */
+#define DT3_MARK (-2)
+
+static inline int pos_of(const nof_idx *v, nof_idx x)
+{
+    return v[0] == x ? 0 : v[1] == x ? 1 : v[2] == x ? 2 : 3;
+}
+
+/* The new tetrahedron on boundary face (c, f) has, opposite its vertex j (j != f), the
+ * face joining P to the edge {ea, eb} of face f.  Its neighbour is the new tetrahedron on
+ * the next boundary face around that edge: turn around the edge through the cavity,
+ * starting across the face of c opposite v_j, until a boundary face comes.  Returns that
+ * boundary face's index (and in *face the face of its new tetrahedron), or NOF_NONE when
+ * the turn ends on a face without neighbour (a split boundary face). */
+static nof_idx star_neighbour(const nof_dt3 *dt, nof_idx c, int j, nof_idx ea, nof_idx eb,
+                              int *face)
+{
+    nof_idx cur = c;
+    int pt = j; /* position in cur of the third vertex of the face we came through */
+    for (;;) {
+        const nof_idx *v = DT3_V(dt, cur);
+        int pa = pos_of(v, ea), pb = pos_of(v, eb);
+        int pw = 6 - pa - pb - pt; /* the fourth position */
+        nof_idx code = DT3_NF(dt, cur, pt);
+        if (code <= DT3_MARK) {
+            *face = pw;
+            return DT3_MARK - code;
+        }
+        if (code == NOF_NONE)
+            return NOF_NONE;
+        nof_idx w = v[pw];
+        cur = code >> 2;
+        pt = pos_of(DT3_V(dt, cur), w);
+    }
 }
 
 /* Replaces the cavity (dt->cav, all stamped stamp_cur) by the tetrahedra joining point ip
@@ -314,66 +336,37 @@ int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, nof_idx *created)
     for (size_t k = 0; k < dt->ncav; k++) {
         nof_idx c = dt->cav[k];
         for (int f = 0; f < 4; f++) {
-            nof_idx code = dt->tn[4 * (size_t)c + f];
+            nof_idx code = DT3_NF(dt, c, f);
             if (code != NOF_NONE && dt->stamp[code >> 2] == in)
                 continue;
             if (code == NOF_NONE && dt3_orient_sub(dt, c, f, p) == 0)
                 continue; /* split boundary face */
-            dt3_bface b;
-            memcpy(b.v, dt->tv + 4 * (size_t)c, sizeof b.v);
-            b.v[f] = ip;
-            b.out = code;
-            b.f = f;
-            b.region = dt->treg ? dt->treg[c] : 0;
-            b.lock = (dt->tflags[c] >> f) & 1u;
-            int rc = push_bface(dt, &b);
-            if (rc)
-                return rc;
+            if (dt->nbf == dt->bf_cap) {
+                size_t n = dt->bf_cap ? 2 * dt->bf_cap : 64;
+                if (grow_array((void **)&dt->bf, n, sizeof *dt->bf))
+                    return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory (cavity)");
+                dt->bf_cap = n;
+            }
+            dt3_bface *b = &dt->bf[dt->nbf++];
+            b->c = c;
+            b->f = f;
+            b->out = code;
         }
     }
     size_t nb = dt->nbf;
     int rc = dt3_reserve_slots(dt, dt->nslots + (nof_idx)nb);
-    if (!rc)
-        rc = hash_reserve(dt, 3 * nb);
     if (rc)
         return rc;
-    for (size_t k = 0; k < dt->ncav; k++) {
-        if (dt3_is_ghost(dt, dt->cav[k]))
-            dt->nghost--;
-        else
-            dt->nfinite--;
-        if (k >= nb)
-            dt3_free_slot(dt, dt->cav[k]);
-    }
-    dt->nhused = 0;
-    nof_idx last_finite = NOF_NONE;
+    /* phase 1, on the intact cavity: the neighbours of the new faces */
+    for (size_t i = 0; i < nb; i++)
+        DT3_NF(dt, dt->bf[i].c, dt->bf[i].f) = DT3_MARK - (nof_idx)i;
     for (size_t i = 0; i < nb; i++) {
         dt3_bface *b = &dt->bf[i];
-        nof_idx t = i < dt->ncav ? dt->cav[i] : dt3_new_slot(dt);
-        dt->bf[i].t = t;
-        nof_idx *v = dt->tv + 4 * (size_t)t;
-        memcpy(v, b->v, sizeof b->v);
-        dt->tflags[t] = (uint8_t)(b->lock << b->f);
-        dt->stamp[t] = 0;
-        if (dt->treg)
-            dt->treg[t] = b->region;
-        nof_idx code = 4 * t + b->f;
-        dt->tn[code] = b->out;
-        if (b->out != NOF_NONE)
-            dt->tn[b->out] = code;
-        int ghost = 0;
-        for (int j = 0; j < 4; j++) {
-            if (v[j] == DT3_INF)
-                ghost = 1;
-            else
-                dt->vtet[v[j]] = t;
-        }
-        if (ghost)
-            dt->nghost++;
-        else {
-            dt->nfinite++;
-            last_finite = t;
-        }
+        const nof_idx *v = DT3_V(dt, b->c);
+        memcpy(b->v, v, sizeof b->v);
+        b->v[b->f] = ip;
+        b->region = dt->treg ? dt->treg[b->c] : 0;
+        b->lock = (dt->tflags[b->c] >> b->f) & 1u;
         for (int j = 0; j < 4; j++) {
             if (j == b->f)
                 continue;
@@ -382,14 +375,48 @@ int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, nof_idx *created)
             for (int k = 0; k < 4; k++)
                 if (k != j && k != b->f)
                     e[n++] = v[k];
-            hash_match(dt, edge_key(e[0], e[1]), 4 * t + j);
+            int face = 0;
+            b->nb[j] = star_neighbour(dt, b->c, j, e[0], e[1], &face);
+            b->nbface[j] = (int8_t)face;
         }
     }
-    for (size_t i = 0; i < dt->nhused; i++) {
-        size_t h = dt->hused[i];
-        if (dt->hval[h] != NOF_NONE) /* a piece of a split boundary face */
-            dt->tn[dt->hval[h]] = NOF_NONE;
-        dt->hkey[h] = 0;
+    /* phase 2: slots (the cavity's first, then free ones) and the new tetrahedra */
+    for (size_t k = 0; k < dt->ncav; k++) {
+        if (dt3_is_ghost(dt, dt->cav[k]))
+            dt->nghost--;
+        else
+            dt->nfinite--;
+        if (k >= nb)
+            dt3_free_slot(dt, dt->cav[k]);
+    }
+    for (size_t i = 0; i < nb; i++)
+        dt->bf[i].t = i < dt->ncav ? dt->cav[i] : dt3_new_slot(dt);
+    nof_idx last_finite = NOF_NONE;
+    for (size_t i = 0; i < nb; i++) {
+        const dt3_bface *b = &dt->bf[i];
+        nof_idx t = b->t;
+        nof_idx *v = DT3_V(dt, t);
+        memcpy(v, b->v, sizeof b->v);
+        dt->tflags[t] = (uint8_t)(b->lock << b->f);
+        dt->stamp[t] = 0;
+        if (dt->treg)
+            dt->treg[t] = b->region;
+        nof_idx code = 4 * t + b->f;
+        DT3_NF(dt, t, b->f) = b->out;
+        if (b->out != NOF_NONE)
+            DT3_N(dt, b->out) = code;
+        for (int j = 0; j < 4; j++)
+            if (j != b->f)
+                DT3_NF(dt, t, j) = b->nb[j] == NOF_NONE ? NOF_NONE
+                                                        : 4 * dt->bf[b->nb[j]].t + b->nbface[j];
+        if (dt->vtet_valid)
+            dt3_set_vtet(dt, t);
+        if (v[0] == DT3_INF || v[1] == DT3_INF || v[2] == DT3_INF || v[3] == DT3_INF)
+            dt->nghost++;
+        else {
+            dt->nfinite++;
+            last_finite = t;
+        }
     }
     for (size_t i = 0; i < nb && dt->nsplit; i++) {
         const dt3_bface *b = &dt->bf[i];
@@ -427,7 +454,7 @@ int dt3_walk(nof_dt3 *dt, const double *p, nof_idx *tet)
     }
     int k = dt3_ghost_pos(dt, t);
     if (k >= 0)
-        t = dt->tn[4 * (size_t)t + k] >> 2;
+        t = DT3_NF(dt, t, k) >> 2;
     nof_idx prev = NOF_NONE;
     size_t limit = 1000 + 4 * (size_t)dt->nslots;
     for (size_t step = 0; step < limit; step++) {
@@ -437,7 +464,7 @@ int dt3_walk(nof_dt3 *dt, const double *p, nof_idx *tet)
         nof_idx next = NOF_NONE;
         for (int i = 0; i < 4; i++) {
             int f = (r + i) & 3;
-            nof_idx code = dt->tn[4 * (size_t)t + f];
+            nof_idx code = DT3_NF(dt, t, f);
             if (code != NOF_NONE && (code >> 2) == prev)
                 continue;
             if (dt3_orient_sub(dt, t, f, p) < 0) {
@@ -478,7 +505,7 @@ static void sorted3(nof_idx a, nof_idx b, nof_idx c, nof_idx s[3])
 
 static void face_key(const nof_dt3 *dt, nof_idx code, nof_idx s[3])
 {
-    const nof_idx *v = dt->tv + 4 * (size_t)(code >> 2);
+    const nof_idx *v = DT3_V(dt, code >> 2);
     int f = code & 3;
     nof_idx w[3];
     int n = 0;
@@ -506,7 +533,7 @@ void dt3_link_faces(nof_dt3 *dt, const nof_idx *newt, int nnew, const nof_idx (*
                     nof_idx s2[3];
                     face_key(dt, 4 * newt[j] + g, s2);
                     if (s[0] == s2[0] && s[1] == s2[1] && s[2] == s2[2]) {
-                        dt->tn[code] = 4 * newt[j] + g;
+                        DT3_N(dt, code) = 4 * newt[j] + g;
                         done = 1;
                         break;
                     }
@@ -514,9 +541,9 @@ void dt3_link_faces(nof_dt3 *dt, const nof_idx *newt, int nnew, const nof_idx (*
             }
             for (int o = 0; o < nout && !done; o++)
                 if (s[0] == okey[o][0] && s[1] == okey[o][1] && s[2] == okey[o][2]) {
-                    dt->tn[code] = oout[o];
+                    DT3_N(dt, code) = oout[o];
                     if (oout[o] != NOF_NONE)
-                        dt->tn[oout[o]] = code;
+                        DT3_N(dt, oout[o]) = code;
                     if (olock[o])
                         dt->tflags[newt[i]] |= (uint8_t)(1u << f);
                     done = 1;

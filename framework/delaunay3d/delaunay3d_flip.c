@@ -20,9 +20,9 @@ static void outer_face(const nof_dt3 *dt, nof_idx t, int f, nof_idx key[3], nof_
     int k = 0;
     for (int i = 0; i < 4; i++)
         if (i != f)
-            key[k++] = dt->tv[4 * (size_t)t + i];
+            key[k++] = DT3_V(dt, t)[i];
     sort3(key);
-    *out = dt->tn[4 * (size_t)t + f];
+    *out = DT3_NF(dt, t, f);
     *lock = (dt->tflags[t] >> f) & 1u;
 }
 
@@ -40,7 +40,7 @@ static void write_tet(nof_dt3 *dt, nof_idx t, nof_idx a, nof_idx b, nof_idx c, n
         a = b;
         b = s;
     }
-    nof_idx *v = dt->tv + 4 * (size_t)t;
+    nof_idx *v = DT3_V(dt, t);
     v[0] = a;
     v[1] = b;
     v[2] = c;
@@ -49,8 +49,8 @@ static void write_tet(nof_dt3 *dt, nof_idx t, nof_idx a, nof_idx b, nof_idx c, n
     dt->stamp[t] = 0;
     if (dt->treg)
         dt->treg[t] = region;
-    for (int i = 0; i < 4; i++)
-        dt->vtet[v[i]] = t;
+    if (dt->vtet_valid)
+        dt3_set_vtet(dt, t);
 }
 
 static int live_finite(const nof_dt3 *dt, nof_idx t)
@@ -63,20 +63,20 @@ int nof_dt3_flip23(nof_dt3 *dt, nof_idx face)
     nof_error_clear(&dt->err);
     nof_idx t = face >> 2;
     int f = face & 3;
-    if (face < 0 || !live_finite(dt, t) || dt->tn[face] == NOF_NONE ||
-        !live_finite(dt, dt->tn[face] >> 2))
+    if (face < 0 || !live_finite(dt, t) || DT3_N(dt, face) == NOF_NONE ||
+        !live_finite(dt, DT3_N(dt, face) >> 2))
         return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: flip23 of a face that is not "
                              "interior");
     if ((dt->tflags[t] >> f) & 1u)
         return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: flip23 of a locked face");
-    nof_idx u = dt->tn[face] >> 2;
-    int g = dt->tn[face] & 3;
-    nof_idx d = dt->tv[face], e = dt->tv[dt->tn[face]];
+    nof_idx u = DT3_N(dt, face) >> 2;
+    int g = DT3_N(dt, face) & 3;
+    nof_idx d = DT3_VC(dt, face), e = DT3_VC(dt, DT3_N(dt, face));
     nof_idx w[3];
     int k = 0;
     for (int i = 0; i < 4; i++)
         if (i != f)
-            w[k++] = dt->tv[4 * (size_t)t + i];
+            w[k++] = DT3_V(dt, t)[i];
     /* de must cross the open triangle: the three tetrahedra around it equally oriented */
     double o0 = orient_ids(dt, w[0], w[1], d, e), o1 = orient_ids(dt, w[1], w[2], d, e),
            o2 = orient_ids(dt, w[2], w[0], d, e);
@@ -108,8 +108,12 @@ int nof_dt3_flip23(nof_dt3 *dt, nof_idx face)
 int nof_dt3_flip32(nof_dt3 *dt, nof_idx a, nof_idx b)
 {
     nof_error_clear(&dt->err);
+    if (a < 0 || a >= dt->np || b < 0 || b >= dt->np)
+        return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: flip32 of a bad edge");
+    a = dt->intl[a];
+    b = dt->intl[b];
     nof_idx t0;
-    int rc = nof_dt3_find_edge(dt, a, b, &t0);
+    int rc = dt3_find_edge(dt, a, b, &t0);
     if (rc)
         return rc;
     if (t0 == NOF_NONE)
@@ -119,7 +123,7 @@ int nof_dt3_flip32(nof_dt3 *dt, nof_idx a, nof_idx b)
     int n = 0;
     nof_idx t = t0, prev_apex = NOF_NONE;
     {
-        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        const nof_idx *v = DT3_V(dt, t);
         for (int i = 0; i < 4; i++)
             if (v[i] != a && v[i] != b) {
                 prev_apex = v[i]; /* the first non-edge vertex: we leave across its face */
@@ -131,7 +135,7 @@ int nof_dt3_flip32(nof_dt3 *dt, nof_idx a, nof_idx b)
             return nof_error_set(&dt->err, NOF_EINVAL,
                                  "delaunay3d: flip32 needs an interior edge of degree 3");
         ring[n] = t;
-        const nof_idx *v = dt->tv + 4 * (size_t)t;
+        const nof_idx *v = DT3_V(dt, t);
         int leave = -1;
         nof_idx other = NOF_NONE;
         for (int i = 0; i < 4; i++) {
@@ -143,7 +147,7 @@ int nof_dt3_flip32(nof_dt3 *dt, nof_idx a, nof_idx b)
         if ((dt->tflags[t] >> leave) & 1u)
             return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: flip32 across a locked face");
         rv[n++] = other;
-        nof_idx code = dt->tn[4 * (size_t)t + leave];
+        nof_idx code = DT3_NF(dt, t, leave);
         if (code == NOF_NONE)
             return nof_error_set(&dt->err, NOF_EINVAL, "delaunay3d: flip32 of a boundary edge");
         t = code >> 2;
@@ -165,7 +169,7 @@ int nof_dt3_flip32(nof_dt3 *dt, nof_idx a, nof_idx b)
     uint32_t olock[6];
     int m = 0;
     for (int i = 0; i < 3; i++) {
-        const nof_idx *v = dt->tv + 4 * (size_t)ring[i];
+        const nof_idx *v = DT3_V(dt, ring[i]);
         for (int f = 0; f < 4; f++)
             if (v[f] == a || v[f] == b)
                 outer_face(dt, ring[i], f, okey[m], &oout[m], &olock[m]), m++;

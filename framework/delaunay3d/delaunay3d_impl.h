@@ -1,11 +1,18 @@
 /* Private data structure of the 3D Delaunay kernel, shared by the delaunay3d_*.c files.
  *
- * Tetrahedra live in slots of four parallel arrays (struct of arrays, 37 bytes a slot):
- *   tv[4t+i]  vertex i, or DT3_INF for the vertex at infinity;
- *   tn[4t+f]  the neighbour across face f (opposite vertex f) as 4t'+f', or NOF_NONE on a
- *             boundary face (only triangulations read from a mesh have those);
- *   stamp[t]  visit marks of the current operation (O(1) clearing by bumping stamp_cur);
- *   tflags[t] lock bits 0..3 of the faces, DT3_FREE for a slot on the free list.
+ * Tetrahedra live in slots (37 bytes a slot).  tt[8t .. 8t+7] is one 32-byte record, so a
+ * tetrahedron's vertices and neighbours share a cache line:
+ *   DT3_V(dt, t)[i]     vertex i, or DT3_INF for the vertex at infinity;
+ *   DT3_NF(dt, t, f)    the neighbour across face f (opposite vertex f) as 4t'+f', or
+ *                       NOF_NONE on a boundary face (only triangulations read from a mesh
+ *                       have those); DT3_N(dt, 4t+f) is the same by face code;
+ *   stamp[t]            visit marks of the current operation (O(1) clearing by bumping
+ *                       stamp_cur);
+ *   tflags[t]           lock bits 0..3 of the faces, DT3_FREE for a slot on the free list.
+ * Vertices are INTERNAL ids: the points are stored in insertion order (BRIO + Hilbert), so
+ * that the points a cavity touches are close in memory.  ext[i] is the caller's id of
+ * internal point i, intl[e] the internal id of the caller's point e; the perturbation and
+ * every public function use caller ids.
  * A tetrahedron with DT3_INF is a "ghost": its finite face lies on the convex hull and it is
  * oriented so that putting any point strictly beyond that face in place of DT3_INF gives a
  * positive tetrahedron.  Every finite tetrahedron is positive.
@@ -23,22 +30,29 @@
 #define DT3_LOCKS 0x0fu
 
 typedef struct dt3_bface {
-    nof_idx v[4];  /* the new tetrahedron: the cavity tetrahedron with P in place of v[f] */
+    nof_idx c;     /* the cavity tetrahedron and its face f on the cavity's outline */
+    int32_t f;
     nof_idx out;   /* neighbour code across the face, NOF_NONE on a boundary */
-    int32_t f;     /* face index (P's position) */
+    nof_idx v[4];  /* the new tetrahedron: c with P in place of v[f] */
+    nof_idx nb[4]; /* index of the boundary face whose new tetrahedron is the neighbour
+                    * across face j != f, NOF_NONE for none; nbface[j] its face */
+    int8_t nbface[4];
     int32_t region;
     uint32_t lock; /* lock bit of the face */
-    nof_idx t;     /* the slot it was written to */
+    nof_idx t;     /* the slot the new tetrahedron goes to */
 } dt3_bface;
 
 struct nof_dt3 {
     /* points */
-    double *xyz;
+    double *xyz;         /* by internal id */
     nof_idx np, np_cap;
-    nof_idx *vtet;       /* a slot incident to each vertex, NOF_NONE when not a vertex */
+    nof_idx *ext, *intl; /* internal -> caller id, caller -> internal id */
+    nof_idx *vtet;       /* a slot incident to each vertex (internal id), NOF_NONE when not a
+                          * vertex; maintained only while vtet_valid (Bowyer-Watson skips it) */
+    int32_t vtet_valid;
 
     /* tetrahedra */
-    nof_idx *tv, *tn;
+    nof_idx *tt;         /* 8 per slot: 4 vertices, 4 neighbour codes */
     uint32_t *stamp;
     uint8_t *tflags;
     int32_t *treg;       /* region per slot, or NULL (all regions 0) */
@@ -55,22 +69,22 @@ struct nof_dt3 {
     size_t ncav, cav_cap;
     dt3_bface *bf;
     size_t nbf, bf_cap;
-    uint64_t *hkey;
-    nof_idx *hval;
-    size_t hcap;         /* power of two */
-    size_t *hused;
-    size_t nhused, hused_cap;
     nof_idx *split;      /* vertex triples of locked faces split by the point */
     size_t nsplit, split_cap;
 
     nof_error err;
 };
 
+#define DT3_V(dt, t) ((dt)->tt + 8 * (size_t)(t))
+#define DT3_NF(dt, t, f) ((dt)->tt[8 * (size_t)(t) + 4 + (size_t)(f)])
+#define DT3_N(dt, code) DT3_NF(dt, (code) >> 2, (code) & 3)
+#define DT3_VC(dt, code) ((dt)->tt[8 * (size_t)((code) >> 2) + (size_t)((code) & 3)])
+
 /* ---- delaunay3d_core.c: shared machinery ---- */
 static inline const double *dt3_xyz(const nof_dt3 *dt, nof_idx v) { return dt->xyz + 3 * (size_t)v; }
 static inline int dt3_is_ghost(const nof_dt3 *dt, nof_idx t)
 {
-    const nof_idx *v = dt->tv + 4 * (size_t)t;
+    const nof_idx *v = DT3_V(dt, t);
     return v[0] == DT3_INF || v[1] == DT3_INF || v[2] == DT3_INF || v[3] == DT3_INF;
 }
 int dt3_ghost_pos(const nof_dt3 *dt, nof_idx t);
@@ -88,6 +102,13 @@ int dt3_walk(nof_dt3 *dt, const double *p, nof_idx *tet);
 void dt3_link_faces(nof_dt3 *dt, const nof_idx *newt, int nnew, const nof_idx (*okey)[3],
                     const nof_idx *oout, const uint32_t *olock, int nout);
 int dt3_add_point(nof_dt3 *dt, const double *x, nof_idx *id);
+int dt3_build_vtet(nof_dt3 *dt);
+int dt3_find_edge(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx *tet); /* internal ids */
+void dt3_set_vtet(nof_dt3 *dt, nof_idx t);
+/* Big arrays: 2 MB aligned and advised for transparent huge pages (fewer TLB misses and
+ * page faults on the random accesses of the kernel). */
+void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes);
+void dt3_big_free(void *p);
 
 /* ---- delaunay3d_order.c ---- */
 /* BRIO order of n points: rounds of doubling size, each sorted along a Hilbert curve. */
