@@ -1,0 +1,123 @@
+/* Acceptance on ../shared/geometry/thin-oxide (NOF_GEOMETRY_DIR) with its suggested
+ * sizing: 2d-boundary and 2d-refine-curvature (loaded from the build tree), then 2d-thin.
+ * Every grid point of the silicon|oxide face where the faces are parallel has a partner
+ * across the 5 nm oxide, the faces moved by no more than deviationdist, and the grid is
+ * still a valid PSLG within hglob and balanced. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+
+#include <cmocka.h>
+#include <cjson/cJSON.h>
+
+#include "../2d-boundary/boundary_test_support.h"
+#include "io/io.h"
+#include "pipeline/prepare.h"
+
+const nof_plugin *nof_plugin_entry(void);
+
+static int marker_named(const nof_mesh *m, const char *name)
+{
+    for (int32_t i = 0; i < m->nboundaries; i++)
+        if (strcmp(m->boundaries[i].name, name) == 0)
+            return m->boundaries[i].marker;
+    fail_msg("no boundary named %s", name);
+    return -1;
+}
+
+static void test_thin_oxide(void **state)
+{
+    (void)state;
+    const char *dir = getenv("NOF_GEOMETRY_DIR");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/thin-oxide.poly", dir && *dir ? dir : "../shared/geometry");
+    nof_mesh *m = NULL;
+    cJSON *suggested = NULL;
+    nof_error err = {0};
+    assert_int_equal(nof_read_geometry(path, &m, &suggested, &err), 0);
+    assert_int_equal(nof_prepare_geometry(m, &err), 0);
+    char *sizing = cJSON_PrintUnformatted(suggested);
+    const nof_plugin *boundary = support_load_plugin("2d-boundary");
+    const nof_plugin *refine = support_load_plugin("2d-refine-curvature");
+    assert_non_null(boundary);
+    assert_non_null(refine);
+    char msg[1024];
+    assert_int_equal(support_run(boundary, NULL, sizing, m, msg, sizeof msg), 0);
+    assert_int_equal(support_run(refine, NULL, sizing, m, msg, sizeof msg), 0);
+    nof_mesh *grid = nof_mesh_clone(m);
+    const int si_ox = marker_named(m, "si_oxide_interface"), ox_poly = marker_named(m, "poly_oxide_interface");
+    long looked = 0;
+    const double before = support_partner_offset(m, si_ox, ox_poly, 0.02, 1.98, 0.01, &looked);
+
+    nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
+    assert_non_null(st);
+    const nof_host *h = nof_host_get();
+    int rc = nof_plugin_entry()->run(h, st, m);
+    if (rc)
+        fprintf(stderr, "2d-thin: %s\n", nof_stage_error(st));
+    assert_int_equal(rc, 0);
+    nof_thinlayer tl;
+    assert_int_equal(h->sizing_thinlayer(st, 0, &tl), 0);
+    const double matched = nof_stage_figure(st, "matched"), dev = nof_stage_figure(st, "max_deviation");
+
+    long n = 0;
+    const double after = support_partner_offset(m, si_ox, ox_poly, 0.02, 1.98, tl.thickness, &n);
+    const double moved_target = fmax(support_face_distance(grid, m, ox_poly),
+                                     support_face_distance(m, grid, ox_poly));
+    const double moved_source = fmax(support_face_distance(grid, m, si_ox),
+                                     support_face_distance(m, grid, si_ox));
+    double over = 0;
+    for (nof_idx j = 0; j < m->nb; j++) {
+        const int32_t l = m->bregion[2 * j], r = m->bregion[2 * j + 1];
+        nof_boundary_sizing s;
+        h->sizing_boundary(st, m->bmarker[j], l, r, l != NOF_NONE ? l : r, &s);
+        over = fmax(over, support_len(m, j) / s.hglob);
+    }
+    const double ratio = support_max_neighbour_ratio(m);
+    printf("thin-oxide: %ld face points, partner offset %.3g -> %.3g um, %.0f matched, "
+           "target moved %.3g um (reported %.3g), source moved %.3g um, edge/hglob %.6f, "
+           "neighbour ratio %.4f\n",
+           n, before, after, matched, moved_target, dev, moved_source, over, ratio);
+    assert_true(looked > 100 && n == looked);
+    assert_true(before > 1e-3);                   /* the faces did not match before */
+    assert_true(after <= 0.1 * tl.deviationdist); /* and do now (the foot on the new face
+                                                  * is a hair off the image) */
+    assert_true(matched >= n);
+    assert_true(moved_target <= tl.deviationdist);
+    assert_true(dev <= tl.deviationdist);
+    assert_true(moved_source < 1e-12);
+    assert_true(over <= 1 + 1e-12);
+    assert_true(ratio <= 2 * (1 + 1e-12));
+    assert_int_equal(support_pslg_conflicts(m), 0);
+    /* input vertices off the target face are all kept */
+    for (nof_idx i = 0; i < grid->np; i++) {
+        if (!(grid->pflags[i] & NOF_PF_INPUT))
+            continue;
+        int on_target_only = 1, on_any = 0;
+        for (nof_idx j = 0; j < grid->nb; j++)
+            if (grid->bverts[2 * j] == i || grid->bverts[2 * j + 1] == i) {
+                on_any = 1;
+                on_target_only &= grid->bmarker[j] == ox_poly;
+            }
+        if (on_any && on_target_only)
+            continue;
+        int found = 0;
+        for (nof_idx k = 0; k < m->np && !found; k++)
+            found = m->xyz[2 * k] == grid->xyz[2 * i] && m->xyz[2 * k + 1] == grid->xyz[2 * i + 1] &&
+                    (m->pflags[k] & NOF_PF_INPUT);
+        assert_true(found);
+    }
+    nof_stage_destroy(st);
+    cJSON_free(sizing);
+    cJSON_Delete(suggested);
+    nof_mesh_free(grid);
+    nof_mesh_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_thin_oxide),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
