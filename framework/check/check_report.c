@@ -191,11 +191,11 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
         if (r->bad_cells)
             fprintf(f, ", unsplittable cells %lld", (long long)r->bad_cells);
         fprintf(f, "\n             boundary: %lld %s, crossings %lld, open %lld, misnested %lld; "
-                   "measure %.12g %s enclosed %.12g",
+                   "measure %.12g (%s the hull's), enclosed %.12g",
                 (long long)r->boundary_loops, r->dim == 2 ? "loops" : "shells",
                 (long long)r->boundary_crossings, (long long)r->boundary_open_edges,
                 (long long)r->misnested_loops, r->measure,
-                r->measure_exact > 0 ? "==" : "!=", r->enclosed_measure);
+                r->measure_exact > 0 ? "exactly" : "NOT", r->enclosed_measure);
         if (isfinite(r->geometry_measure))
             fprintf(f, ", geometry %.12g (tolerance %.3g)", r->geometry_measure,
                     r->measure_tolerance);
@@ -251,8 +251,8 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
             const nof_check_interface *it = &r->interfaces[i];
             fprintf(f, "\n             anisotropy |e|/h at ");
             if (it->marker != NOF_NONE)
-                fprintf(f, "marker %d", (int)it->marker);
-            else if (it->region_b != NOF_NONE)
+                fprintf(f, "marker %d, ", (int)it->marker);
+            if (it->region_b != NOF_NONE)
                 fprintf(f, "regions %d|%d", (int)it->region_a, (int)it->region_b);
             else
                 fprintf(f, "region %d|outside", (int)it->region_a);

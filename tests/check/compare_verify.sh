@@ -1,0 +1,135 @@
+#!/bin/sh
+# `noffset check` against the independent verifier (../shared/tools/verify/verify.py) on
+# the hand-written meshes of tests/data/check/ (each with its known verdict) and on larger
+# random ones: Qhull Delaunay meshes in 2D and 3D, the same with one edge flipped, and
+# TetGen meshes of a shared 3D geometry with and without its optimisation (-O0).
+# Every verdict (exit code 0 pass / 1 fail) must agree; the hand-written ones must also
+# match the verdict recorded below.
+top=$(cd "$(dirname "$0")/../.." && pwd)
+BUILD=${BUILD:-build}
+NOFFSET="$top/$BUILD/bin/noffset"
+VERIFY=${VERIFY:-$top/../shared/tools/verify/verify.py}
+PY=/usr/bin/python3
+data="$top/tests/data/check"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+have_verify=1
+[ -f "$VERIFY" ] && [ -x "$PY" ] || have_verify=0
+[ $have_verify = 1 ] || echo "note: $VERIFY not found, checking recorded verdicts only"
+
+# known verdicts of the hand-written meshes (0 = BMCDT, 1 = not)
+expected() {
+    case $1 in
+    square_cocircular | square_other_diagonal | kite_delaunay | segment_present | \
+        interface_one_region | grid_two_regions | kuhn_cube) echo 0 ;;
+    *) echo 1 ;;
+    esac
+}
+
+compare() { # name file [expected]
+    name=$1 file=$2 want=${3:-}
+    "$NOFFSET" check "$file" >"$tmp/out" 2>&1
+    got=$?
+    ref=""
+    if [ $have_verify = 1 ]; then
+        "$PY" "$VERIFY" "$file" >"$tmp/ref" 2>&1
+        ref=$?
+    fi
+    ok=1
+    [ "$got" -le 1 ] || ok=0
+    [ -z "$ref" ] || [ "$got" = "$ref" ] || ok=0
+    [ -z "$want" ] || [ "$got" = "$want" ] || ok=0
+    if [ $ok = 1 ]; then
+        echo "ok   $name (noffset $got, verify.py ${ref:--}${want:+, expected $want})"
+    else
+        echo "FAIL $name (noffset $got, verify.py ${ref:--}${want:+, expected $want})"
+        sed 's/^/    | /' "$tmp/out" | head -n 12
+        [ -z "$ref" ] || grep -E '^\[|VERDICT' "$tmp/ref" | sed 's/^/    ref| /'
+        fails=$((fails + 1))
+    fi
+}
+
+for f in "$data"/*.msh; do
+    n=$(basename "$f" .msh)
+    compare "$n" "$f" "$(expected "$n")"
+done
+
+# random meshes (numpy/scipy from Debian's python3)
+if [ -x "$PY" ] && "$PY" -c 'import scipy.spatial' 2>/dev/null; then
+    "$PY" - "$tmp" <<'PYEOF'
+import sys
+import numpy as np
+from scipy.spatial import Delaunay
+out = sys.argv[1]
+
+def write(path, pts, cells, dim):
+    with open(path, "w") as f:
+        f.write("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n%d\n" % len(pts))
+        for i, p in enumerate(pts):
+            z = p[2] if dim == 3 else 0.0
+            f.write("%d %.17g %.17g %.17g\n" % (i + 1, p[0], p[1], z))
+        f.write("$EndNodes\n$Elements\n%d\n" % len(cells))
+        t = 2 if dim == 2 else 4
+        for i, c in enumerate(cells):
+            f.write("%d %d 2 1 1 %s\n" % (i + 1, t, " ".join(str(v + 1) for v in c)))
+        f.write("$EndElements\n")
+
+rng = np.random.default_rng(20261213)
+p2 = rng.random((3000, 2))
+d2 = Delaunay(p2)
+write(out + "/random2d.msh", p2, d2.simplices, 2)
+# flip one interior edge whose quad is convex
+s = d2.simplices.copy()
+for t in range(len(s)):
+    for k in range(3):
+        n = d2.neighbors[t][k]
+        if n < 0:
+            continue
+        a, b = s[t][(k + 1) % 3], s[t][(k + 2) % 3]
+        c = s[t][k]
+        d = [v for v in s[n] if v != a and v != b][0]
+        def o(p, q, r):
+            return (p2[q][0]-p2[p][0])*(p2[r][1]-p2[p][1]) - (p2[q][1]-p2[p][1])*(p2[r][0]-p2[p][0])
+        if o(c, d, a) * o(c, d, b) < 0 and abs(o(a, b, c)) > 1e-6 and abs(o(a, b, d)) > 1e-6:
+            s[t] = [c, a, d] if o(c, a, d) > 0 else [c, d, a]
+            s[n] = [c, d, b] if o(c, d, b) > 0 else [c, b, d]
+            break
+    else:
+        continue
+    break
+write(out + "/random2d_flipped.msh", p2, s, 2)
+# a 2D mesh with a cocircular lattice part (exact ties) and two regions by id
+g = np.array([(i / 30.0, j / 30.0) for j in range(31) for i in range(31)])
+dg = Delaunay(g)
+write(out + "/lattice2d.msh", g, dg.simplices, 2)
+p3 = rng.random((1500, 3))
+d3 = Delaunay(p3)
+t3 = d3.simplices.copy()
+# Qhull does not orient its simplices: make each positive (orient3d(v0..v3) > 0)
+m = np.stack([p3[t3[:, k]] - p3[t3[:, 3]] for k in range(3)], axis=1)
+neg = np.linalg.det(m) < 0
+t3[neg, 1], t3[neg, 2] = t3[neg, 2].copy(), t3[neg, 1].copy()
+write(out + "/random3d.msh", p3, t3, 3)
+PYEOF
+    for n in random2d random2d_flipped lattice2d random3d; do
+        case $n in random2d_flipped) w=1 ;; *) w= ;; esac
+        compare "$n" "$tmp/$n.msh" $w
+    done
+else
+    echo "note: scipy not available, random meshes skipped"
+fi
+
+# TetGen on a shared 3D geometry: with the default optimisation and with -O0
+geo="$top/../shared/geometry/cube-corner.poly"
+if command -v tetgen >/dev/null 2>&1 && [ -f "$geo" ]; then
+    for flags in pqAO0 pqA pA; do
+        cp "$geo" "$tmp/g_$flags.poly"
+        (cd "$tmp" && tetgen -Q"$flags" "g_$flags.poly" >/dev/null 2>&1)
+        if [ -f "$tmp/g_$flags.1.node" ]; then
+            compare "tetgen-$flags" "$tmp/g_$flags.1.node"
+        fi
+    done
+fi
+
+[ $fails = 0 ]
