@@ -4,7 +4,8 @@
  * are balanced to a factor 2 when balancing, the corner rule holds at every convex front
  * corner, the input vertices are all there, no two edges cross, and a constrained
  * triangulation of the grid passes the validity and conformity checks of `noffset check`
- * against the input geometry. */
+ * against the input geometry.  The same checks run on random star-shaped polygons with
+ * random fronts, hloc and hglob (fixed seed; NOF_TEST_QUICK runs fewer). */
 #include <dirent.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -201,10 +202,103 @@ static void test_every_shared_geometry(void **state)
     }
 }
 
+static uint64_t rng_state = 0xc0ffee2d5eedULL;
+
+static double uniform(void)
+{
+    rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static double log_uniform(double lo, double hi) { return pow(10, lo + (hi - lo) * uniform()); }
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static void test_random_star_polygons(void **state)
+{
+    (void)state;
+    const nof_plugin *boundary = support_load_plugin("2d-boundary");
+    assert_non_null(boundary);
+    const int cases = getenv("NOF_TEST_QUICK") ? 30 : 200;
+    long total_corners = 0;
+    int ran = 0;
+    for (int c = 0; c < cases; c++) {
+        const int n = 3 + (int)(uniform() * 10);
+        double ang[16], xy[16][2];
+        int seg[16][5];
+        for (int i = 0; i < n; i++)
+            ang[i] = 2 * M_PI * uniform();
+        qsort(ang, (size_t)n, sizeof ang[0], cmp_double);
+        for (int i = 0; i < n; i++) {
+            const double r = log_uniform(-1, 0);
+            xy[i][0] = r * cos(ang[i]);
+            xy[i][1] = r * sin(ang[i]);
+            seg[i][0] = i;
+            seg[i][1] = (i + 1) % n;
+            seg[i][2] = 1 + (int)(uniform() * 3);
+            seg[i][3] = 1;
+            seg[i][4] = NOF_NONE;
+        }
+        /* the origin must see every edge from inside: angular gaps below pi */
+        int star = 1;
+        for (int i = 0; i < n; i++)
+            star &= (i + 1 < n ? ang[i + 1] - ang[i] : ang[0] + 2 * M_PI - ang[i]) < M_PI * 0.95;
+        if (!star)
+            continue;
+        nof_mesh *m = support_pslg(n, (const double(*)[2])xy, n, (const int(*)[5])seg);
+        assert_int_equal(nof_mesh_add_region(m, 1, "body", "Silicon"), 0);
+        for (int k = 1; k <= 3; k++) {
+            char name[8];
+            snprintf(name, sizeof name, "s%d", k);
+            assert_int_equal(nof_mesh_add_boundary_info(m, k, name, NOF_BK_INTERFACE), 0);
+        }
+        char sizing[1024];
+        int len = snprintf(sizing, sizeof sizing, "{\"global\": {\"hglob\": %.17g}, \"interfaces\": [",
+                           log_uniform(-2, 0));
+        for (int k = 1; k <= 3; k++)
+            len += snprintf(sizing + len, sizeof sizing - (size_t)len,
+                            "%s{\"boundary\": \"s%d\", \"hloc\": %.17g, \"sides\": [%s]}",
+                            k > 1 ? ", " : "", k, log_uniform(-3.5, -1.5),
+                            uniform() < 0.7 ? "\"body\"" : "");
+        snprintf(sizing + len, sizeof sizing - (size_t)len, "]}");
+        nof_mesh *before = nof_mesh_clone(m);
+        char msg[1024];
+        assert_int_equal(support_run(boundary, NULL, sizing, m, msg, sizeof msg), 0);
+        int rc = support_run(nof_plugin_entry(), NULL, sizing, m, msg, sizeof msg);
+        if (rc)
+            fprintf(stderr, "case %d: %s\n", c, msg);
+        assert_int_equal(rc, 0);
+        nof_error err = {0};
+        nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
+        assert_non_null(st);
+        long corners = 0;
+        const double corner = worst_corner(nof_host_get(), st, m, &corners);
+        if (!(corner <= 1 + TOL))
+            fail_msg("case %d: edge / corner limit %g (%s)", c, corner, sizing);
+        assert_true(worst_over_hglob(nof_host_get(), st, m) <= 1 + TOL);
+        assert_true(support_max_neighbour_ratio(m) <= 2 * (1 + TOL));
+        assert_int_equal(support_inputs_kept(before, m), 0);
+        if (m->nb < 3000)
+            assert_int_equal(support_pslg_conflicts(m), 0);
+        total_corners += corners;
+        ran++;
+        nof_stage_destroy(st);
+        nof_mesh_free(before);
+        nof_mesh_free(m);
+    }
+    printf("%d random star polygons, %ld convex front corners checked\n", ran, total_corners);
+    assert_true(ran > cases / 4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_shared_geometry),
+        cmocka_unit_test(test_random_star_polygons),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
