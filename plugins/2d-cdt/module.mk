@@ -1,0 +1,1 @@
+$(eval $(call nof_plugin,2d-cdt))
