@@ -284,32 +284,49 @@ int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
     for (nof_idx i = m->np; i < dt->np; i++)
         if (nof_mesh_add_point(m, dt3_xyz(dt, dt->intl[i]), NOF_LAYER_NONE, NOF_NONE, NOF_PF_STEINER, NULL))
             return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for the mesh");
-    /* the stamps are borrowed as the slot -> element map */
-    nof_idx ne = 0;
+    /* slot -> element number: live finite slots keep their order; a bitmap with per-word
+     * prefix counts (cache-resident) gives the number of any slot */
+    size_t nw = ((size_t)dt->nslots + 63) / 64;
+    uint64_t *live = calloc(nw ? nw : 1, sizeof *live);
+    nof_idx *before = malloc((nw ? nw : 1) * sizeof *before);
+    if (!live || !before) {
+        free(live);
+        free(before);
+        return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for the mesh");
+    }
     for (nof_idx t = 0; t < dt->nslots; t++)
         if (!(dt->tflags[t] & DT3_FREE) && !dt3_is_ghost(dt, t))
-            dt->stamp[t] = (uint32_t)ne++;
-        else
-            dt->stamp[t] = UINT32_MAX;
+            live[t >> 6] |= 1ull << (t & 63);
+    nof_idx ne = 0;
+    for (size_t w = 0; w < nw; w++) {
+        before[w] = ne;
+        ne += (nof_idx)__builtin_popcountll(live[w]);
+    }
     m->ne = ne;
+    nof_idx e = 0;
     for (nof_idx t = 0; t < dt->nslots; t++) {
-        uint32_t e = dt->stamp[t];
-        if (e == UINT32_MAX)
+        if (!((live[t >> 6] >> (t & 63)) & 1u))
             continue;
+        const nof_idx *v = DT3_V(dt, t);
         for (int f = 0; f < 4; f++) {
-            m->elem[4 * (size_t)e + f] = dt->ext[DT3_V(dt, t)[f]];
-            nof_idx c = DT3_NF(dt, t, f);
-            nof_idx a = NOF_NONE;
-            if (c != NOF_NONE && dt->stamp[c >> 2] != UINT32_MAX)
-                a = (nof_idx)(4 * dt->stamp[c >> 2] + (uint32_t)(c & 3));
+            m->elem[4 * (size_t)e + f] = dt->ext[v[f]];
+            nof_idx c = v[4 + f], a = NOF_NONE;
+            if (c != NOF_NONE) {
+                nof_idx u = c >> 2;
+                uint64_t word = live[u >> 6], bit = 1ull << (u & 63);
+                if (word & bit)
+                    a = 4 * (before[u >> 6] + (nof_idx)__builtin_popcountll(word & (bit - 1))) +
+                        (c & 3);
+            }
             m->adj[4 * (size_t)e + f] = a;
         }
         m->eregion[e] = region >= 0 || !dt->treg ? region : dt->treg[t];
         m->elock[e] = dt->tflags[t] & DT3_LOCKS;
+        e++;
     }
+    free(live);
+    free(before);
     m->adj_valid = 1;
-    memset(dt->stamp, 0, (size_t)dt->cap * sizeof *dt->stamp);
-    dt->stamp_cur = 2;
     return 0;
 }
 

@@ -289,6 +289,7 @@ static int split_has_edge(const nof_dt3 *dt, nof_idx a, nof_idx b)
 /* While the cavity is being replaced, the neighbour field of each boundary face holds
  * the index of its dt3_bface as DT3_MARK - index. */
 #define DT3_MARK (-2)
+#define DT3_UNKNOWN (-2)
 
 static inline int pos_of(const nof_idx *v, nof_idx x)
 {
@@ -362,22 +363,30 @@ int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, nof_idx *created)
         DT3_NF(dt, dt->bf[i].c, dt->bf[i].f) = DT3_MARK - (nof_idx)i;
     for (size_t i = 0; i < nb; i++) {
         dt3_bface *b = &dt->bf[i];
+        b->nb[0] = b->nb[1] = b->nb[2] = b->nb[3] = DT3_UNKNOWN;
+    }
+    for (size_t i = 0; i < nb; i++) {
+        dt3_bface *b = &dt->bf[i];
         const nof_idx *v = DT3_V(dt, b->c);
         memcpy(b->v, v, sizeof b->v);
         b->v[b->f] = ip;
         b->region = dt->treg ? dt->treg[b->c] : 0;
         b->lock = (dt->tflags[b->c] >> b->f) & 1u;
         for (int j = 0; j < 4; j++) {
-            if (j == b->f)
+            if (j == b->f || b->nb[j] != DT3_UNKNOWN)
                 continue;
-            nof_idx e[2];
-            int n = 0;
-            for (int k = 0; k < 4; k++)
-                if (k != j && k != b->f)
-                    e[n++] = v[k];
+            static const int other[4][4][2] = {
+                {{0, 0}, {2, 3}, {1, 3}, {1, 2}}, {{2, 3}, {0, 0}, {0, 3}, {0, 2}},
+                {{1, 3}, {0, 3}, {0, 0}, {0, 1}}, {{1, 2}, {0, 2}, {0, 1}, {0, 0}}};
             int face = 0;
-            b->nb[j] = star_neighbour(dt, b->c, j, e[0], e[1], &face);
+            nof_idx k = star_neighbour(dt, b->c, j, v[other[j][b->f][0]], v[other[j][b->f][1]],
+                                       &face);
+            b->nb[j] = k;
             b->nbface[j] = (int8_t)face;
+            if (k != NOF_NONE) { /* the relation is symmetric */
+                dt->bf[k].nb[face] = (nof_idx)i;
+                dt->bf[k].nbface[face] = (int8_t)j;
+            }
         }
     }
     /* phase 2: slots (the cavity's first, then free ones) and the new tetrahedra */

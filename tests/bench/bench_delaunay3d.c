@@ -36,7 +36,7 @@ static int generate(long n, const char *path)
             s = s * 6364136223846793005ull + 1442695040888963407ull;
             x[k] = (double)(s >> 11) * (1.0 / 9007199254740992.0);
         }
-        fprintf(f, "%ld %.17g %.17g %.17g\n", i, x[0], x[1], x[2]);
+        fprintf(f, "%ld %.15g %.15g %.15g\n", i, x[0], x[1], x[2]);
     }
     return fclose(f) != 0;
 }
@@ -52,6 +52,50 @@ static char *skip(char *p)
         while (*p && *p != '\n')
             p++;
     }
+}
+
+/* strtod with a fast exact path for decimals of at most 15 digits and a small exponent
+ * (mantissa and power of ten are exact doubles, so one division or multiplication rounds
+ * correctly, Clinger's fast path); anything else goes to strtod. */
+static double parse_double(char *p, char **end)
+{
+    static const double pow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    char *q = p;
+    while (*q == ' ' || *q == '\t')
+        q++;
+    int neg = *q == '-';
+    if (*q == '-' || *q == '+')
+        q++;
+    uint64_t mant = 0;
+    int digits = 0, scale = 0, any = 0;
+    while (*q >= '0' && *q <= '9') {
+        if (mant || *q != '0')
+            digits++;
+        mant = mant * 10 + (uint64_t)(*q++ - '0');
+        any = 1;
+        if (digits > 15)
+            return strtod(p, end);
+    }
+    if (*q == '.') {
+        q++;
+        while (*q >= '0' && *q <= '9') {
+            if (mant || *q != '0')
+                digits++;
+            mant = mant * 10 + (uint64_t)(*q++ - '0');
+            scale--;
+            any = 1;
+            if (digits > 15)
+                return strtod(p, end);
+        }
+    }
+    if (!any || *q == 'e' || *q == 'E' || *q == 'n' || *q == 'N' || *q == 'i' || *q == 'I')
+        return strtod(p, end);
+    if (scale < -22)
+        return strtod(p, end);
+    double v = (double)mant / pow10[-scale];
+    *end = q;
+    return neg ? -v : v;
 }
 
 static int read_node(const char *path, double **xyz, long *n)
@@ -87,9 +131,9 @@ static int read_node(const char *path, double **xyz, long *n)
         p = skip(p);
         strtol(p, &p, 10);
         for (int k = 0; k < 3; k++)
-            x[3 * i + k] = strtod(p, &p);
+            x[3 * i + k] = parse_double(p, &p);
         for (long k = 0; k < nattr + nmark; k++)
-            strtod(p, &p);
+            parse_double(p, &p);
     }
     free(buf);
     *xyz = x;
