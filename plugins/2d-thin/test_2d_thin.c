@@ -264,6 +264,81 @@ static void test_refusals(void **state)
     nof_mesh_free(m);
 }
 
+/* Random concentric layers: radius, bulge direction, thickness, hglob and the sampling of
+ * both faces all vary (fixed seed; NOF_TEST_QUICK runs fewer). */
+static double rnd_R, rnd_d, rnd_sign;
+static uint64_t rng_state = 0x7411a7e4ULL;
+
+static double uniform(void)
+{
+    rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* source: circle of radius R through (1, 0), centre below (sign +1) or above (-1);
+ * target: the concentric circle d further out along the normal into the layer */
+static double rnd_source(double x, double p)
+{
+    (void)p;
+    return rnd_sign * (sqrt(rnd_R * rnd_R - (x - 1) * (x - 1)) - rnd_R);
+}
+
+static double rnd_target(double x, double p)
+{
+    (void)p;
+    const double r = rnd_R + rnd_sign * rnd_d;
+    return rnd_sign * (sqrt(r * r - (x - 1) * (x - 1)) - rnd_R);
+}
+
+static void jittered(double *x, int n)
+{
+    x[0] = 0;
+    for (int i = 1; i < n; i++)
+        x[i] = 2.0 * (i + 0.8 * (uniform() - 0.5)) / n;
+    x[n] = 2;
+}
+
+static void test_random_layers(void **state)
+{
+    (void)state;
+    const int cases = getenv("NOF_TEST_QUICK") ? 8 : 40;
+    int mismatched = 0; /* cases whose faces did not match before */
+    for (int c = 0; c < cases; c++) {
+        rnd_R = 3 + 17 * uniform();
+        rnd_sign = uniform() < 0.5 ? 1 : -1;
+        rnd_d = pow(10, -2.7 + 1.4 * uniform());
+        const int ns = 12 + (int)(uniform() * 60), nt = 12 + (int)(uniform() * 60);
+        double xs[80], xt[80];
+        jittered(xs, ns);
+        jittered(xt, nt);
+        nof_mesh *m = sandwich(2, ns + 1, xs, rnd_source, nt + 1, xt, rnd_target, 0);
+        char sizing[512];
+        snprintf(sizing, sizeof sizing,
+                 "{\"global\": {\"hglob\": %.17g}, \"thinlayer\": [{\"regions\": [\"lower\", "
+                 "\"layer\", \"upper\"], \"thickness\": %.17g, \"deviationdist\": %.17g, "
+                 "\"deviationportion\": 0.2, \"angle\": 10}]}",
+                 rnd_d * pow(10, 1.5 * uniform()), 2 * rnd_d, rnd_d / 4);
+        discretise(m, sizing);
+        nof_mesh *before = nof_mesh_clone(m);
+        mismatched += support_partner_offset(m, M_SOURCE, M_TARGET, 0.1, 1.9, 2 * rnd_d, NULL) > 0.25 * rnd_d;
+        char msg[1024];
+        const int rc = support_run(nof_plugin_entry(), NULL, sizing, m, msg, sizeof msg);
+        if (rc)
+            fail_msg("case %d: %s", c, msg);
+        assert_int_equal(support_pslg_conflicts(m), 0);
+        const double moved = fmax(support_face_distance(before, m, M_TARGET),
+                                  support_face_distance(m, before, M_TARGET));
+        const double offset = support_partner_offset(m, M_SOURCE, M_TARGET, 0.1, 1.9, 2 * rnd_d, NULL);
+        if (!(moved <= rnd_d / 4) || !(offset <= 0.25 * rnd_d))
+            fail_msg("case %d (R %g, sign %g, d %g, %d/%d samples): moved %g, partner offset %g; %s",
+                     c, rnd_R, rnd_sign, rnd_d, ns, nt, moved, offset, sizing);
+        assert_true(support_face_distance(m, before, M_SOURCE) < 1e-12);
+        nof_mesh_free(before);
+        nof_mesh_free(m);
+    }
+    assert_true(mismatched > cases / 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -273,6 +348,7 @@ int main(void)
         cmocka_unit_test(test_deviation_limit_keeps_bends),
         cmocka_unit_test(test_thick_layer_untouched),
         cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_random_layers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
