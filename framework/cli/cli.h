@@ -16,6 +16,7 @@ int nof_cli_run(int argc, char **argv);
 int nof_cli_plugins(int argc, char **argv);
 int nof_cli_describe(int argc, char **argv);
 int nof_cli_check(int argc, char **argv);
+int nof_cli_bench(int argc, char **argv);
 
 /* Exit code for a failed call's status: bad input / usage 2, everything else 1. */
 int nof_cli_exit_code(int status);

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include "mesh/mesh.h"
+#include "delaunay2d/delaunay2d.h"
+#include "delaunay3d/delaunay3d.h"
 #include "predicates/predicates.h"
 
 /* ---- messages ---- */
@@ -145,11 +147,8 @@ static double host_wtime(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Kernels register themselves here as they land (see the weak references below). */
-extern const struct nof_dt2_api nof_dt2_table __attribute__((weak));
-extern const struct nof_dt3_api nof_dt3_table __attribute__((weak));
 
-static nof_host host_table = {
+static const nof_host host_table = {
     .abi_version = NOF_ABI_VERSION,
     .struct_size = sizeof(nof_host),
     .log = host_log,
@@ -176,14 +175,11 @@ static nof_host host_table = {
     .region_by_id = nof_mesh_region,
     .boundary_by_marker = nof_mesh_boundary,
     .pred = &nof_predicates_table,
+    .dt2 = &nof_dt2_table,
+    .dt3 = &nof_dt3_table,
 };
 
-const nof_host *nof_host_get(void)
-{
-    host_table.dt2 = &nof_dt2_table;
-    host_table.dt3 = &nof_dt3_table;
-    return &host_table;
-}
+const nof_host *nof_host_get(void) { return &host_table; }
 
 /* ---- stage contexts ---- */
 

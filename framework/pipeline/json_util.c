@@ -131,7 +131,8 @@ int nof_json_set(cJSON *root, const char *assignment, nof_error *err)
             return nof_error_set(err, NOF_EINVAL, "--set %s: no such place in the pipeline", key);
         cur = child;
     }
-    cJSON *v = cJSON_Parse(eq + 1);
+    /* the whole value must be JSON: "2d-cdt" is a bare word, not the number 2 */
+    cJSON *v = cJSON_ParseWithOpts(eq + 1, NULL, 1);
     if (!v)
         v = cJSON_CreateString(eq + 1); /* a bare word is a string */
     if (!v)

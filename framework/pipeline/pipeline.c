@@ -383,10 +383,19 @@ static void remove_output(const char *path)
 
 static cJSON *mesh_counts(cJSON *o, const nof_mesh *m)
 {
+    int32_t max_layer = NOF_LAYER_NONE;
+    for (nof_idx i = 0; i < m->np; i++)
+        if (m->layer[i] > max_layer)
+            max_layer = m->layer[i];
+    nof_idx front = 0;
+    for (nof_idx j = 0; j < m->nb; j++)
+        front += (m->bflags[j] & NOF_BF_FRONT) != 0;
     cJSON_AddNumberToObject(o, "points", m->np);
     cJSON_AddNumberToObject(o, "boundary_entities", m->nb);
+    cJSON_AddNumberToObject(o, "front_edges", front);
     cJSON_AddNumberToObject(o, "elements", m->ne);
     cJSON_AddNumberToObject(o, "cells", m->ncell);
+    cJSON_AddNumberToObject(o, "max_layer", max_layer);
     return o;
 }
 
@@ -469,7 +478,7 @@ int nof_pipeline_run(const nof_run_options *o, nof_run_result *res, nof_error *e
         snprintf(where, sizeof where, "%s sidecar: suggested", p.input);
     if ((rc = nof_sizing_parse(spec ? spec : suggested, where, m, &sz, err)))
         goto done;
-    if ((rc = nof_prepare_geometry(m, err)))
+    if ((rc = nof_prepare_geometry_named(m, p.input, err)))
         goto done;
     if (p.check_require != REQ_NONE || p.check_given)
         if (!(geometry = nof_mesh_clone(m))) {

@@ -13,5 +13,7 @@
  * 3D: nothing yet (the volume mesher labels regions itself).
  * A geometry without segments (a .node point set) is left as it is. */
 int nof_prepare_geometry(nof_mesh *m, nof_error *err);
+/* The same, naming the geometry file in messages. */
+int nof_prepare_geometry_named(nof_mesh *m, const char *path, nof_error *err);
 
 #endif

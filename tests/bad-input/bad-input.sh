@@ -28,10 +28,9 @@ G="$D/square.poly"
 pj() { printf '%s\n' "$2" >"$WORK/$1.json"; echo "$WORK/$1.json"; }
 
 # --- pipeline JSON ---
-case_ "malformed JSON names file:line:col" 2 "bad1.json:3:1: malformed JSON" \
-    run "$(pj bad1 '{"dimension": 2,
- "stages": [{"plugin": "transform"}]
-')" -i "$G"
+case_ "malformed JSON names file:line:col" 2 "bad1.json:2:2: malformed JSON near '\"stages\": []}'" \
+    run "$(pj bad1 '{"dimension": 2
+ "stages": []}')" -i "$G"
 case_ "truncated JSON" 2 "malformed JSON (unexpected end of file)" run "$(pj bad2 '{"dimension": 2, "stages": [')" -i "$G"
 case_ "missing pipeline file" 2 "nosuch.json: cannot open" run "$WORK/nosuch.json" -i "$G"
 case_ "unknown top-level key" 2 "stagse: unknown key; did you mean stages?" \
@@ -66,11 +65,11 @@ case_ "unknown CLI option" 2 "unknown option or missing value: --frobnicate" run
 # --- geometry ---
 case_ "missing geometry file" 2 "nosuch.poly" run "$WORK/good.json" -i "$D/nosuch.poly"
 case_ "wrong count in .poly names file and line" 2 "badcount.poly:" run "$WORK/good.json" -i "$D/badcount.poly"
-case_ "NaN coordinate" 2 "nan.poly:3:" run "$WORK/good.json" -i "$D/nan.poly"
-case_ "inf coordinate" 2 "inf.poly:3:" run "$WORK/good.json" -i "$D/inf.poly"
+case_ "NaN coordinate" 2 "nan.poly:5: coordinate x of vertex 3 is not finite" run "$WORK/good.json" -i "$D/nan.poly"
+case_ "inf coordinate" 2 "inf.poly:5: coordinate y of vertex 3 is not finite" run "$WORK/good.json" -i "$D/inf.poly"
 case_ "duplicate vertices" 2 "duplicates vertex" run "$WORK/good.json" -i "$D/duplicate.poly"
 case_ "crossing segments" 2 "cross" run "$WORK/good.json" -i "$D/crossing.poly"
-case_ "vertex on a segment" 2 "dangling" run "$WORK/good.json" -i "$D/onsegment.poly"
+case_ "vertex on a segment" 2 "onsegment.poly:9: vertex 5 lies on the interior of segment 1" run "$WORK/good.json" -i "$D/onsegment.poly"
 case_ "non-closed region (dangling segment)" 2 "dangling.poly" run "$WORK/good.json" -i "$D/dangling.poly"
 case_ "region point outside" 2 "outside" run "$WORK/good.json" -i "$D/outside-seed.poly"
 case_ "malformed sidecar" 2 "badsidecar.json" run "$WORK/good.json" -i "$D/badsidecar.poly"

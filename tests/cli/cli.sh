@@ -28,8 +28,8 @@ awk 'NR>1 && $1 !~ /^#/ && NF>=3 {if ($2 > m) m = $2} END {exit !(m == 9)}' "$WO
 expect_run "-o none writes nothing, --report writes JSON" 0 "" "$NOFFSET" run "$WORK/p.json" -i "$G" -o none --report "$WORK/r.json"
 $PY -c "import json,sys; r=json.load(open('$WORK/r.json')); assert r['stages'][0]['plugin']=='transform'; assert r['stages'][0]['wall_s']>=0; assert r['peak_rss_bytes']>0; assert r['outputs']==[]" 2>"$WORK/py.log" && ok "report content" || bad "report" "$(cat "$WORK/py.log")"
 grep -q "stages\[0\] transform" "$WORK/err" && ok "per-stage summary on stderr" || bad "no stage summary" "$(cat "$WORK/err")"
-expect_run "--format overrides the extension" 0 "" "$NOFFSET" run "$WORK/p.json" -i "$G" -q -o "$WORK/x.out" --format node
-[ -f "$WORK/x.out" ] && ok "--format node wrote x.out" || bad "--format" "$(ls "$WORK")"
+expect_run "--format overrides the extension" 0 "" "$NOFFSET" run "$WORK/p.json" -i "$G" -q -o "$WORK/x.out" --format vtu
+grep -q "<VTKFile" "$WORK/x.out" && ok "--format vtu wrote VTK to x.out" || bad "--format" "$(ls "$WORK")"
 # determinism: same input and parameters -> byte-identical output
 "$NOFFSET" run "$WORK/p.json" -i "$G" -q -o "$WORK/a.node" && "$NOFFSET" run "$WORK/p.json" -i "$G" -q -o "$WORK/b.node"
 cmp -s "$WORK/a.node" "$WORK/b.node" && ok "byte-identical output" || bad "output differs between runs"

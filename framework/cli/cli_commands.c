@@ -254,7 +254,7 @@ int nof_cli_check(int argc, char **argv)
     if (st == 0 && geom_path) {
         st = nof_read_geometry(geom_path, &g, NULL, &err);
         if (st == 0)
-            st = nof_prepare_geometry(g, &err);
+            st = nof_prepare_geometry_named(g, geom_path, &err);
     }
     if (st) {
         nof_mesh_free(m);

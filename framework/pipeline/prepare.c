@@ -12,7 +12,7 @@ static int32_t side_label(const struct nof_dt2_api *k, const nof_dt2 *dt, nof_id
 /* A label no region uses: marks areas that no region point reached. */
 #define UNSET_LABEL INT32_MIN
 
-int nof_prepare_geometry(nof_mesh *m, nof_error *err)
+int nof_prepare_geometry_named(nof_mesh *m, const char *path, nof_error *err)
 {
     if (m->dim != 2 || m->nb == 0)
         return 0;
@@ -21,7 +21,7 @@ int nof_prepare_geometry(nof_mesh *m, nof_error *err)
     char msg[512] = "";
     int rc = k->import_mesh(m, 0, &dt, msg, sizeof msg);
     if (rc)
-        return nof_error_set(err, rc, "geometry: %s", msg[0] ? msg : "cannot triangulate");
+        return nof_error_set(err, rc, "%s: %s", path, msg[0] ? msg : "cannot triangulate");
     for (nof_idx s = 0; s < m->nseeds && rc == 0; s++) {
         /* each region point alone: find what it reaches */
         const double *x = m->seed_xyz + 2 * s;
@@ -30,13 +30,15 @@ int nof_prepare_geometry(nof_mesh *m, nof_error *err)
         if (h < 0 || where == NOF_DT2_OUTSIDE) {
             if (m->seed_region[s] != NOF_NONE)
                 rc = nof_error_set(err, NOF_EGEOM,
-                                   "geometry: region point %d (%g, %g) of region %d lies outside "
+                                   "%s: region point %d (%g, %g) of region %d lies outside "
                                    "the geometry",
-                                   (int)s + 1, x[0], x[1], m->seed_region[s]);
-        } else if (where != NOF_DT2_IN_TRIANGLE && m->seed_region[s] != NOF_NONE) {
+                                   path, (int)s + 1, x[0], x[1], m->seed_region[s]);
+        } else if (m->seed_region[s] != NOF_NONE &&
+                   (where == NOF_DT2_ON_VERTEX ||
+                    (where == NOF_DT2_ON_EDGE && k->edge_locked(dt, h, NULL, NULL)))) {
             rc = nof_error_set(err, NOF_EGEOM,
-                               "geometry: region point %d (%g, %g) lies on a segment or vertex",
-                               (int)s + 1, x[0], x[1]);
+                               "%s: region point %d (%g, %g) lies on a segment or vertex",
+                               path, (int)s + 1, x[0], x[1]);
         }
     }
     nof_idx unused = 0;
@@ -56,16 +58,16 @@ int nof_prepare_geometry(nof_mesh *m, nof_error *err)
                 continue;
             if (lab == NOF_NONE && m->seed_region[s] != NOF_NONE) {
                 rc = nof_error_set(err, NOF_EGEOM,
-                                   "geometry: region %d is not closed: its region point (%g, %g) "
+                                   "%s: region %d is not closed: its region point (%g, %g) "
                                    "can be reached from the outside without crossing a segment",
-                                   m->seed_region[s], x[0], x[1]);
+                                   path, m->seed_region[s], x[0], x[1]);
                 break;
             }
             if (lab != UNSET_LABEL) {
                 rc = nof_error_set(err, NOF_EGEOM,
-                                   "geometry: region points of regions %d and %d (%g, %g) lie in "
+                                   "%s: region points of regions %d and %d (%g, %g) lie in "
                                    "the same area",
-                                   lab, m->seed_region[s], x[0], x[1]);
+                                   path, lab, m->seed_region[s], x[0], x[1]);
                 break;
             }
         }
@@ -78,9 +80,9 @@ int nof_prepare_geometry(nof_mesh *m, nof_error *err)
                 const double *b = k->vertex_xy(dt, k->tri_vertex(dt, t, 1));
                 const double *c = k->vertex_xy(dt, k->tri_vertex(dt, t, 2));
                 rc = nof_error_set(err, NOF_EGEOM,
-                                   "geometry: the area enclosed by segments around (%g, %g) has no "
+                                   "%s: the area enclosed by segments around (%g, %g) has no "
                                    "region point",
-                                   (a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3);
+                                   path, (a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3);
                 break;
             }
     }
@@ -88,7 +90,7 @@ int nof_prepare_geometry(nof_mesh *m, nof_error *err)
         nof_idx a = m->bverts[2 * j], b = m->bverts[2 * j + 1];
         nof_idx h = k->find_edge(dt, a, b);
         if (h == NOF_NONE) {
-            rc = nof_error_set(err, NOF_EGEOM, "geometry: segment %d is split by a vertex",
+            rc = nof_error_set(err, NOF_EGEOM, "%s: segment %d is split by a vertex", path,
                                (int)j + 1);
             break;
         }
@@ -96,11 +98,16 @@ int nof_prepare_geometry(nof_mesh *m, nof_error *err)
         m->bregion[2 * j + 1] = side_label(k, dt, k->neighbor(dt, h) / 3);
         if (m->bregion[2 * j] == m->bregion[2 * j + 1])
             rc = nof_error_set(err, NOF_EGEOM,
-                               "geometry: segment %d (%g, %g)-(%g, %g) has the same region %d on "
+                               "%s: segment %d (%g, %g)-(%g, %g) has the same region %d on "
                                "both sides",
-                               (int)j + 1, m->xyz[2 * a], m->xyz[2 * a + 1], m->xyz[2 * b],
+                               path, (int)j + 1, m->xyz[2 * a], m->xyz[2 * a + 1], m->xyz[2 * b],
                                m->xyz[2 * b + 1], m->bregion[2 * j]);
     }
     k->destroy(dt);
     return rc;
+}
+
+int nof_prepare_geometry(nof_mesh *m, nof_error *err)
+{
+    return nof_prepare_geometry_named(m, "geometry", err);
 }
