@@ -17,7 +17,7 @@ CC ?= cc
 OPT ?= -O2 -g
 WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter -Wno-format-truncation
 CFLAGS ?= $(OPT)
-ALL_CFLAGS_VERSION := -DNOF_VERSION_STRING=\"$(VERSION)\"
+ALL_CFLAGS_VERSION = -DNOF_VERSION_STRING=\"$(VERSION)\"
 ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(WARN) $(CFLAGS) $(SANFLAGS) \
               -Iinclude -Iframework -MMD -MP
 LDFLAGS ?=
