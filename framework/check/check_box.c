@@ -8,10 +8,11 @@
  * of their absolute values equals the region's area iff no kite is negative: that sum is
  * the control volume a Box-method code integrates, reported against the area.
  *
- * 3D: the coupling |dual face| / |e| of edge ij in region R is the sum over R's
- * tetrahedra of |kl| cot(dihedral at kl) / 6 (kl the opposite edge), evaluated in floating
- * point (not exact: see docs/check.md); a sum below -1e-10 of its terms' magnitude counts
- * as negative. */
+ * 3D: the coupling |dual face| / |e| of edge ij in region R is the signed area of the
+ * part of its Voronoi face in R's tetrahedra (from circumcentres, not the cotangent
+ * formula: in 3D that is the finite-element coupling, which a Delaunay mesh does not keep
+ * positive), in floating point (not exact: see docs/check.md); a sum below -1e-10 of its
+ * terms' magnitude counts as negative. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -181,6 +182,14 @@ static int cmp_part(const void *x, const void *y)
     return (p->t > q->t) - (p->t < q->t);
 }
 
+static int cmp_pair(const void *x, const void *y)
+{
+    const nof_idx *p = x, *q = y;
+    if (p[0] != q[0])
+        return p[0] < q[0] ? -1 : 1;
+    return (p[1] > q[1]) - (p[1] < q[1]);
+}
+
 static void sub3(const double *p, const double *q, double *d)
 {
     for (int k = 0; k < 3; k++)
@@ -194,6 +203,10 @@ static void cross3(const double *u, const double *v, double *w)
     w[2] = u[0] * v[1] - u[1] * v[0];
 }
 
+/* The piece of edge ij's Voronoi face inside one tetrahedron is the quadrilateral
+ * (midpoint of ij, circumcentre of face ijk, of the tetrahedron, of face ijl); its area,
+ * signed along ij (positive when the tetrahedron holds its circumcentre's side), summed
+ * over a region's tetrahedra around ij, is that region's share of the dual face. */
 static int box3(chk_ctx *c)
 {
     nof_check_report *r = c->r;
@@ -207,33 +220,72 @@ static int box3(chk_ctx *c)
         if (c->tsign[t] <= 0)
             continue;
         const nof_idx *v = c->tv + t * 4;
-        double u[3], w[3], x[3], vw[3];
-        sub3(chk_point(c, v[1]), chk_point(c, v[0]), u);
-        sub3(chk_point(c, v[2]), chk_point(c, v[0]), w);
-        sub3(chk_point(c, v[3]), chk_point(c, v[0]), x);
-        cross3(w, x, vw);
-        double vol = fabs(u[0] * vw[0] + u[1] * vw[1] + u[2] * vw[2]) / 6.0;
+        const double *P[4];
+        for (int k = 0; k < 4; k++)
+            P[k] = chk_point(c, v[k]);
+        double off[3], L, det, ct[3], cf[4][3];
+        chk_circumcentre(3, 4, P, off, &L, &det);
+        for (int k = 0; k < 3; k++)
+            ct[k] = P[0][k] + off[k];
+        for (int f = 0; f < 4; f++) { /* circumcentre of the face opposite vertex f */
+            const double *Q[3];
+            for (int k = 0, q = 0; k < 4; k++)
+                if (k != f)
+                    Q[q++] = P[k];
+            chk_circumcentre(3, 3, Q, off, &L, &det);
+            for (int k = 0; k < 3; k++)
+                cf[f][k] = Q[0][k] + off[k];
+        }
         for (int e = 0; e < 6; e++) {
-            const double *pi = chk_point(c, v[E[e][0]]), *pj = chk_point(c, v[E[e][1]]);
-            const double *pk = chk_point(c, v[E[e][2]]), *pl = chk_point(c, v[E[e][3]]);
-            double kl[3], ki[3], kj[3], n1[3], n2[3];
-            sub3(pl, pk, kl);
-            sub3(pi, pk, ki);
-            sub3(pj, pk, kj);
-            cross3(kl, ki, n1);
-            cross3(kl, kj, n2);
-            double dot = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2];
+            int i = E[e][0], j = E[e][1], k = E[e][2], l = E[e][3];
+            double m[3], d[3], a1[3], a2[3], a3[3], x1[3], x2[3], ki[3], li[3], kl[3];
+            for (int q = 0; q < 3; q++) {
+                m[q] = 0.5 * (P[i][q] + P[j][q]);
+                d[q] = P[j][q] - P[i][q];
+                a1[q] = cf[l][q] - m[q]; /* face ijk is opposite l */
+                a2[q] = ct[q] - m[q];
+                a3[q] = cf[k][q] - m[q]; /* face ijl is opposite k */
+                ki[q] = P[k][q] - P[i][q];
+                li[q] = P[l][q] - P[i][q];
+            }
+            cross3(a1, a2, x1);
+            cross3(a2, a3, x2);
+            cross3(ki, li, kl);
+            double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            double side = d[0] * kl[0] + d[1] * kl[1] + d[2] * kl[2];
+            double area = 0.5 * ((x1[0] + x2[0]) * d[0] + (x1[1] + x2[1]) * d[1] +
+                                 (x1[2] + x2[2]) * d[2]) / len;
+            if (side < 0)
+                area = -area;
             edge_part *p = &ep[n++];
-            nof_idx a = v[E[e][0]], b = v[E[e][1]];
+            nof_idx a = v[i], b = v[j];
             p->a = a < b ? a : b;
             p->b = a < b ? b : a;
             p->region = c->treg[t];
-            p->w = dot / (36.0 * vol);
+            p->w = area / len;
             p->mag = fabs(p->w);
             p->t = t;
         }
     }
     qsort(ep, (size_t)n, sizeof *ep, cmp_part);
+    /* edges of boundary/interface faces: their dual faces are clipped there */
+    int64_t nbe = 0;
+    for (int64_t i = 0; i < c->nf; i++)
+        nbe += (c->fc[i].kind & CHK_FK_BOUNDARY) ? 3 : 0;
+    nof_idx *be = malloc(((size_t)nbe + 1) * 2 * sizeof *be);
+    if (!be) {
+        free(ep);
+        return NOMEM(c);
+    }
+    nbe = 0;
+    for (int64_t i = 0; i < c->nf; i++)
+        if (c->fc[i].kind & CHK_FK_BOUNDARY) {
+            const nof_idx *v = c->fc[i].v; /* sorted */
+            nof_idx pairs[3][2] = {{v[0], v[1]}, {v[0], v[2]}, {v[1], v[2]}};
+            memcpy(be + 2 * nbe, pairs, sizeof pairs);
+            nbe += 3;
+        }
+    qsort(be, (size_t)nbe, 2 * sizeof *be, cmp_pair);
     double minc = INFINITY;
     for (int64_t i = 0; i < n;) {
         int64_t j = i;
@@ -252,7 +304,11 @@ static int box3(chk_ctx *c)
         r->box_edges++;
         minc = fmin(minc, w);
         if (w < -1e-10 * mag) {
-            r->box_negative_interior++;
+            nof_idx key[2] = {ep[i].a, ep[i].b};
+            if (bsearch(key, be, (size_t)nbe, 2 * sizeof *be, cmp_pair))
+                r->box_negative_halves++;
+            else
+                r->box_negative_interior++;
             g->negative_halves++;
             for (int64_t q = i; q < j; q++)
                 chk_flag(c, ep[q].t, NOF_CHECK_F_BOX);
@@ -260,6 +316,7 @@ static int box3(chk_ctx *c)
         i = j;
     }
     free(ep);
+    free(be);
     r->box_min_coupling = isfinite(minc) ? minc : NAN;
     r->box_exact = 0;
     return 0;

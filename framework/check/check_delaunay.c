@@ -61,8 +61,6 @@ static int visit(void *ctx, nof_idx q)
     return 0;
 }
 
-static double norm3(const double *u) { return sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]); }
-
 static void cross3(const double *u, const double *v, double *w)
 {
     w[0] = u[1] * v[2] - u[2] * v[1];
@@ -70,57 +68,52 @@ static void cross3(const double *u, const double *v, double *w)
     w[2] = u[0] * v[1] - u[1] * v[0];
 }
 
-/* Circumcentre of the simplex / facet s->v in floating point and a query radius that
- * contains every point of the exact open sphere: the centre's error is bounded by a
- * multiple of eps (|a| + L + r) times the conditioning (1 + r L^(d-1) / |det|). */
-static double query_radius(sphere_query *s)
+void chk_circumcentre(int dim, int n, const double *const *p, double *off, double *L,
+                      double *det)
 {
-    chk_ctx *c = s->c;
-    int d = c->dim;
-    const double *a = chk_point(c, s->v[0]);
-    double off[3] = {0, 0, 0}, L = 0.0, cond = 0.0;
-    if (s->kind == 2 || (s->kind == 1 && d == 2)) { /* diametral sphere of an edge */
-        const double *b = chk_point(c, s->v[1]);
-        for (int k = 0; k < d; k++) {
-            off[k] = 0.5 * (b[k] - a[k]);
-            L = fmax(L, fabs(b[k] - a[k]));
+    const double *a = p[0];
+    double l2 = 0.0;
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++) {
+            double e = 0.0;
+            for (int k = 0; k < dim; k++)
+                e += (p[j][k] - p[i][k]) * (p[j][k] - p[i][k]);
+            l2 = fmax(l2, e);
         }
-        cond = 1.0;
-    } else if (d == 2) {
-        const double *b = chk_point(c, s->v[1]), *cc = chk_point(c, s->v[2]);
-        double u[2] = {b[0] - a[0], b[1] - a[1]}, w[2] = {cc[0] - a[0], cc[1] - a[1]};
+    *L = sqrt(l2);
+    off[0] = off[1] = off[2] = 0.0;
+    if (n == 2) {
+        for (int k = 0; k < dim; k++)
+            off[k] = 0.5 * (p[1][k] - a[k]);
+        *det = 1.0;
+    } else if (n == 3 && dim == 2) {
+        double u[2] = {p[1][0] - a[0], p[1][1] - a[1]}, w[2] = {p[2][0] - a[0], p[2][1] - a[1]};
         double uu = u[0] * u[0] + u[1] * u[1], ww = w[0] * w[0] + w[1] * w[1];
         double D = 2.0 * (u[0] * w[1] - u[1] * w[0]);
         off[0] = (w[1] * uu - u[1] * ww) / D;
         off[1] = (u[0] * ww - w[0] * uu) / D;
-        L = sqrt(fmax(fmax(uu, ww), (b[0] - cc[0]) * (b[0] - cc[0]) + (b[1] - cc[1]) * (b[1] - cc[1])));
-        cond = 1.0 + hypot(off[0], off[1]) * L / fabs(0.5 * D);
-    } else if (s->kind == 1) { /* 3D triangle: centre of its equatorial sphere */
-        const double *b = chk_point(c, s->v[1]), *cc = chk_point(c, s->v[2]);
-        double u[3], v[3], n[3], vn[3], nu[3];
+        *det = 0.5 * D;
+    } else if (n == 3) { /* triangle in 3D: centre in its plane */
+        double u[3], v[3], nn3[3], vn[3], nu[3];
         for (int k = 0; k < 3; k++) {
-            u[k] = b[k] - a[k];
-            v[k] = cc[k] - a[k];
+            u[k] = p[1][k] - a[k];
+            v[k] = p[2][k] - a[k];
         }
-        cross3(u, v, n);
-        cross3(v, n, vn);
-        cross3(n, u, nu);
+        cross3(u, v, nn3);
+        cross3(v, nn3, vn);
+        cross3(nn3, u, nu);
         double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
         double vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-        double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        double nn = nn3[0] * nn3[0] + nn3[1] * nn3[1] + nn3[2] * nn3[2];
         for (int k = 0; k < 3; k++)
             off[k] = (uu * vn[k] + vv * nu[k]) / (2.0 * nn);
-        double bc[3] = {cc[0] - b[0], cc[1] - b[1], cc[2] - b[2]};
-        L = fmax(fmax(sqrt(uu), sqrt(vv)), norm3(bc));
-        cond = 1.0 + norm3(off) * L / sqrt(nn);
+        *det = sqrt(nn);
     } else {
-        const double *b = chk_point(c, s->v[1]), *cc = chk_point(c, s->v[2]),
-                     *dd = chk_point(c, s->v[3]);
         double u[3], v[3], w[3], vw[3], wu[3], uv[3];
         for (int k = 0; k < 3; k++) {
-            u[k] = b[k] - a[k];
-            v[k] = cc[k] - a[k];
-            w[k] = dd[k] - a[k];
+            u[k] = p[1][k] - a[k];
+            v[k] = p[2][k] - a[k];
+            w[k] = p[3][k] - a[k];
         }
         cross3(v, w, vw);
         cross3(w, u, wu);
@@ -131,22 +124,33 @@ static double query_radius(sphere_query *s)
         double D = 2.0 * (u[0] * vw[0] + u[1] * vw[1] + u[2] * vw[2]);
         for (int k = 0; k < 3; k++)
             off[k] = (uu * vw[k] + vv * wu[k] + ww * uv[k]) / D;
-        for (int i = 0; i < 4; i++)
-            for (int j = i + 1; j < 4; j++) {
-                const double *p = chk_point(c, s->v[i]), *q = chk_point(c, s->v[j]);
-                double e[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-                L = fmax(L, norm3(e));
-            }
-        cond = 1.0 + norm3(off) * L * L / fabs(0.5 * D);
+        *det = 0.5 * D;
     }
+}
+
+/* Circumcentre of the simplex / facet s->v in floating point and a query radius that
+ * contains every point of the exact open sphere: the centre's error is bounded by a
+ * multiple of eps (|a| + L + r) times the conditioning 1 + r L^(n-2) / |det| (det: twice
+ * the area of a triangle, six times the volume of a tetrahedron). */
+static double query_radius(sphere_query *s)
+{
+    chk_ctx *c = s->c;
+    int d = c->dim;
+    int n = s->kind == 2 || (s->kind == 1 && d == 2) ? 2 : s->nv;
+    const double *p[4];
+    for (int k = 0; k < n; k++)
+        p[k] = chk_point(c, s->v[k]);
+    double off[3], L, det;
+    chk_circumcentre(d, n, p, off, &L, &det);
     double r = 0.0, M = 0.0;
     for (int k = 0; k < d; k++) {
-        s->centre[k] = a[k] + off[k];
+        s->centre[k] = p[0][k] + off[k];
         r += off[k] * off[k];
-        M = fmax(M, fabs(a[k]));
+        M = fmax(M, fabs(p[0][k]));
     }
     r = sqrt(r);
     s->r = r;
+    double cond = n == 2 ? 1.0 : 1.0 + r * (n == 4 ? L * L : L) / fabs(det);
     double err = 64.0 * DBL_EPSILON * (M + L + r) * cond;
     double R = r * (1.0 + 1e-9) + 2.0 * err + 64.0 * DBL_EPSILON * (M + L);
     if (!isfinite(R) || !isfinite(s->centre[0]))

@@ -116,6 +116,14 @@ int chk_quality(chk_ctx *c);
 int chk_regions(chk_ctx *c);
 int chk_region_slot(chk_ctx *c, int32_t reg);
 
+/* Circumcentre of n = 2 (diametral sphere), 3 (triangle; in 3D its equatorial sphere) or
+ * 4 points, in floating point, as the offset off from p[0]; *L the longest edge; *det the
+ * conditioning denominator: 2D triangle twice its signed area, 3D triangle twice its area,
+ * tetrahedron (p1-p0).((p2-p0)x(p3-p0)) (six times the volume, sign of -orient3d); 1 for
+ * n = 2. */
+void chk_circumcentre(int dim, int n, const double *const *p, double *off, double *L,
+                      double *det);
+
 /* Percentiles of v[0..n) (sorted in place). */
 void chk_stats(double *v, int64_t n, nof_check_stats *s);
 

@@ -656,7 +656,7 @@ static void test_3d_random_kernel(void **state)
     assert_int_equal(r.delaunay, 1);
     assert_int_equal(r.measure_exact, 1);
     assert_int_equal(r.boundary_loops, 1);
-    assert_int_equal(r.box_negative_interior >= 0, 1);
+    assert_int_equal(r.box_negative_interior, 0); /* Delaunay: interior dual faces are positive */
     nof_check_report_free(&r);
     nof_mesh_free(m);
 }
