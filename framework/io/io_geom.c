@@ -205,3 +205,16 @@ int io_orient_elements(nof_mesh *m, const char *path, nof_error *err)
     }
     return 0;
 }
+
+void io_orient_prism(const nof_mesh *m, nof_idx *v)
+{
+    if (nof_orient3d(m->xyz + 3 * (size_t)v[0], m->xyz + 3 * (size_t)v[1],
+                     m->xyz + 3 * (size_t)v[2], m->xyz + 3 * (size_t)v[3]) < 0) {
+        nof_idx x = v[1];
+        v[1] = v[2];
+        v[2] = x;
+        x = v[4];
+        v[4] = v[5];
+        v[5] = x;
+    }
+}

@@ -163,6 +163,7 @@ int io_write_msh(const nof_mesh *m, const char *path, int version41,
         io_cells_free(&c);
         return rc;
     }
+    io_cells_orient(&c, m, IO_CONV_GMSH);
     rc = io_out_open(&out, path, err);
     if (rc == 0) {
         if (version41)
@@ -556,6 +557,8 @@ static int build_mesh(const char *path, msh_data *d, nof_mesh **out, nof_error *
                 v[1] = v[3];
                 v[3] = x;
             }
+            if (el->type == 6)
+                io_orient_prism(m, v);
             rc = nof_mesh_add_cell(m, v, el->nv, el->phys,
                                    el->type == 3 ? NOF_CELL_POLYGON : NOF_CELL_PRISM, NULL);
         }

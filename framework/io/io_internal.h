@@ -93,6 +93,13 @@ int io_cells_build(const nof_mesh *m, int keep_quads, io_cells *c, const char *p
                    nof_error *err);
 void io_cells_free(io_cells *c);
 int io_shape_nverts(int shape);
+/* Orients the 3D cells for Gmsh and VTK, whose positive tetrahedron has v3 on the side
+ * the right-hand normal of (v0, v1, v2) points to (orient3d < 0, the opposite of the mesh
+ * ABI).  Prisms (a0 a1 a2 b0 b1 b2, ai-bi the vertical edges) are kept like the ABI's
+ * tetrahedra, orient3d(a0, a1, a2, b0) > 0, in VTK (its wedge convention) and get the
+ * opposite in Gmsh.  Exact, per element, so any input orientation comes out right. */
+enum { IO_CONV_GMSH = 0, IO_CONV_VTK = 1 };
+void io_cells_orient(io_cells *c, const nof_mesh *m, int conv);
 /* Checks that every tag is positive (Gmsh physical tags). */
 int io_cells_positive_tags(const io_cells *c, const char *path, nof_error *err);
 
@@ -111,6 +118,8 @@ int io_read_msh(const char *path, nof_mesh **out, nof_error *err);
 int io_read_vtu(const char *path, nof_mesh **out, nof_error *err);
 int io_read_node_mesh(const char *path, nof_mesh **out, nof_error *err);
 
+/* Puts a prism read from a file into the mesh's convention, orient3d(a0, a1, a2, b0) > 0. */
+void io_orient_prism(const nof_mesh *m, nof_idx *v);
 /* Makes triangles counter-clockwise / tets positive (swapping two vertices); NOF_EGEOM
  * naming `what` and the element when one is degenerate. */
 int io_orient_elements(nof_mesh *m, const char *path, nof_error *err);

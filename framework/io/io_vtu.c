@@ -91,6 +91,7 @@ int io_write_vtu(const nof_mesh *m, const char *path, const nof_write_options *o
         io_cells_free(&c);
         return rc;
     }
+    io_cells_orient(&c, m, IO_CONV_VTK);
     int32_t *tmp = nof_xrealloc_array(NULL, (size_t)c.n, sizeof *tmp);
     if (!tmp)
         rc = nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
@@ -365,10 +366,19 @@ int io_read_vtu(const char *path, nof_mesh **out, nof_error *err)
             rc = nof_mesh_add_boundary(m, v, tag, NOF_NONE, NOF_NONE, NOF_BF_GEOMETRY, NULL);
         else if (cd == dim && (t == VTK_TRIANGLE || t == VTK_TETRA))
             rc = nof_mesh_add_element(m, v, tag, NULL);
-        else if (cd == dim)
+        else if (cd == dim) {
+            if (t == VTK_WEDGE)
+                io_orient_prism(m, v);
+            else if (nv >= 3 && nof_orient2d(m->xyz + 2 * (size_t)v[0], m->xyz + 2 * (size_t)v[1],
+                                             m->xyz + 2 * (size_t)v[2]) < 0)
+                for (int k = 0; k < nv / 2; k++) { /* polygons counter-clockwise */
+                    nof_idx x = v[k];
+                    v[k] = v[nv - 1 - k];
+                    v[nv - 1 - k] = x;
+                }
             rc = nof_mesh_add_cell(m, v, nv, tag,
                                    t == VTK_WEDGE ? NOF_CELL_PRISM : NOF_CELL_POLYGON, NULL);
-        else
+        } else
             continue; /* vertices; lines of a 3D mesh */
         if (rc) {
             rc = nof_error_set(err, rc, "%s: cell %zu: cannot store it", path, e);

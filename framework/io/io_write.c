@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "mesh/mesh.h"
+#include "predicates/predicates.h"
 
 void nof_write_options_init(nof_write_options *o)
 {
@@ -367,4 +368,28 @@ int io_cells_positive_tags(const io_cells *c, const char *path, nof_error *err)
                                  i < c->nbnd ? (int)i : (int)c->src[i],
                                  i < c->nbnd ? "marker" : "region", (int)c->tag[i]);
     return 0;
+}
+
+void io_cells_orient(io_cells *c, const nof_mesh *m, int conv)
+{
+    if (m->dim != 3)
+        return;
+    for (int32_t e = 0; e < c->n; e++) {
+        nof_idx *v = c->verts + c->off[e];
+        if (c->shape[e] != IO_TET && c->shape[e] != IO_PRISM)
+            continue;
+        double o = nof_orient3d(m->xyz + 3 * (size_t)v[0], m->xyz + 3 * (size_t)v[1],
+                                m->xyz + 3 * (size_t)v[2], m->xyz + 3 * (size_t)v[3]);
+        int want_positive = c->shape[e] == IO_PRISM && conv == IO_CONV_VTK;
+        if ((want_positive && o < 0) || (!want_positive && o > 0)) {
+            nof_idx x = v[1];
+            v[1] = v[2];
+            v[2] = x;
+            if (c->shape[e] == IO_PRISM) {
+                x = v[4];
+                v[4] = v[5];
+                v[5] = x;
+            }
+        }
+    }
 }

@@ -52,6 +52,16 @@ for f, (cells, tags, names) in want.items():
     if got_tags != tags: problems.append(f"tags {got_tags}")
     if got_names != names: problems.append(f"names {got_names}")
     if f.endswith('.vtu') and 'layer' not in m.point_data: problems.append("no point layer")
+    # orientation as Gmsh defines it: tetrahedra and prisms right-handed (meshio turns
+    # VTK wedges, whose base normal points outwards, into Gmsh order when reading)
+    for blk in m.cells:
+        p = m.points[blk.data]
+        if blk.type in ('tetra', 'wedge'):
+            det = np.linalg.det(np.stack([p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]], axis=1))
+            if not np.all(det > 0): problems.append(f"{blk.type} orientation {det}")
+        if blk.type in ('triangle', 'quad') and f.startswith('s2'):
+            cr = (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0])
+            if not np.all(cr > 0): problems.append(f"{blk.type} not counter-clockwise")
     if problems:
         print(f"FAIL meshio reads {f}: " + "; ".join(problems)); bad = 1
     else:
@@ -72,6 +82,37 @@ for f, (cells, tags, names) in want.items():
             lst.write(f"{out} {summary}\n")
 sys.exit(bad)
 EOF
+
+# VTK itself (what ParaView uses) reads every .vtu without error, with positive cell sizes
+if $PY -c 'import vtk' 2>/dev/null; then
+    $PY - "$dir" <<'EOF' || fail=1
+import sys, vtk
+d = sys.argv[1]
+bad = 0
+for f, (npts, ncells) in {'s2.vtu': (6, 11), 's2q.vtu': (6, 10), 's3.vtu': (11, 13), 's3p.vtu': (11, 11)}.items():
+    errors = []
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.AddObserver('ErrorEvent', lambda o, e: errors.append(e))
+    r.SetFileName(f"{d}/{f}")
+    r.Update()
+    g = r.GetOutput()
+    size = vtk.vtkCellSizeFilter()
+    size.SetInputData(g)
+    size.Update()
+    o = size.GetOutput()
+    dim = 3 if f.startswith('s3') else 2
+    arr = o.GetCellData().GetArray('Volume' if dim == 3 else 'Area')
+    sizes = [arr.GetValue(i) for i in range(o.GetNumberOfCells())
+             if o.GetCell(i).GetCellDimension() == dim]
+    ok = not errors and r.GetErrorCode() == 0 and g.GetNumberOfPoints() == npts and \
+        g.GetNumberOfCells() == ncells and len(sizes) > 0 and min(sizes) > 0
+    print(("ok   " if ok else "FAIL ") + f"VTK reads {f}" + ("" if ok else f": {errors} {g.GetNumberOfCells()} {sizes}"))
+    bad |= not ok
+sys.exit(bad)
+EOF
+else
+    echo "ok   VTK check skipped (python3-vtk9 not installed)"
+fi
 
 # noffset reads what meshio wrote: same counts
 [ -s "$dir/back.list" ] || { echo "FAIL: meshio wrote nothing back"; exit 1; }

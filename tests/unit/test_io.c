@@ -153,7 +153,7 @@ static nof_mesh *mesh3d(void)
         }
         nof_mesh_add_element(m, t, 1, NULL);
     }
-    nof_idx prism[6] = {4, 5, 7, 8, 9, 10};
+    nof_idx prism[6] = {4, 7, 5, 8, 10, 9}; /* like the tets: orient3d(4, 7, 5, 8) > 0 */
     nof_mesh_add_cell(m, prism, 6, 2, NOF_CELL_PRISM, NULL);
     static const nof_idx f[4][3] = {{0, 1, 3}, {0, 3, 2}, {4, 5, 7}, {4, 7, 6}};
     static const int32_t mk[4] = {5, 5, 6, 6};
