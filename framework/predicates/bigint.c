@@ -1,0 +1,218 @@
+/* Sign-magnitude integers, schoolbook multiplication: numbers here are small (a few
+ * limbs for ordinary coordinates) and the stage is rare, so simplicity wins. */
+#include "predicates/bigint.h"
+
+#include <assert.h>
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+static uint64_t double_bits(double x)
+{
+    uint64_t u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+
+/* x == mant * 2^exp with mant < 2^53 an integer. */
+static void decompose(double x, uint64_t *mant, int *exp)
+{
+    uint64_t u = double_bits(x);
+    int biased = (int)((u >> 52) & 0x7ff);
+    uint64_t frac = u & ((UINT64_C(1) << 52) - 1);
+    if (biased == 0) {
+        *mant = frac;
+        *exp = -1074;
+    } else {
+        *mant = frac | (UINT64_C(1) << 52);
+        *exp = biased - 1075;
+    }
+}
+
+int pred_lsb_exponent(double x)
+{
+    uint64_t mant;
+    int exp;
+    decompose(x, &mant, &exp);
+    assert(mant != 0);
+    return exp + __builtin_ctzll(mant);
+}
+
+int pred_top_exponent(double x)
+{
+    uint64_t mant;
+    int exp;
+    decompose(x, &mant, &exp);
+    assert(mant != 0);
+    return exp + 63 - __builtin_clzll(mant);
+}
+
+static void trim(pred_big *r)
+{
+    while (r->len > 0 && r->limb[r->len - 1] == 0)
+        r->len--;
+    if (r->len == 0)
+        r->neg = 0;
+}
+
+void pred_big_from_double(pred_big *r, double x, int lsb)
+{
+    uint64_t mant;
+    int exp;
+    r->len = 0;
+    r->neg = 0;
+    if (x == 0.0)
+        return;
+    decompose(x, &mant, &exp);
+    int tz = __builtin_ctzll(mant);
+    mant >>= tz;
+    exp += tz;
+    int shift = exp - lsb;
+    assert(shift >= 0 && shift / 32 + 3 <= PRED_BIG_LIMBS);
+    int word = shift / 32, bit = shift % 32;
+    for (int k = 0; k < word; k++)
+        r->limb[k] = 0;
+    /* mant << bit spans at most 85 bits: three limbs */
+    uint64_t lo = mant << bit;
+    uint64_t hi = bit ? mant >> (64 - bit) : 0;
+    r->limb[word] = (uint32_t)lo;
+    r->limb[word + 1] = (uint32_t)(lo >> 32);
+    r->limb[word + 2] = (uint32_t)hi;
+    r->len = word + 3;
+    r->neg = x < 0.0;
+    trim(r);
+}
+
+static int mag_cmp(const pred_big *a, const pred_big *b)
+{
+    if (a->len != b->len)
+        return a->len < b->len ? -1 : 1;
+    for (int k = a->len - 1; k >= 0; k--)
+        if (a->limb[k] != b->limb[k])
+            return a->limb[k] < b->limb[k] ? -1 : 1;
+    return 0;
+}
+
+/* |r| = |a| + |b|; r may alias a or b. */
+static void mag_add(pred_big *r, const pred_big *a, const pred_big *b)
+{
+    int alen = a->len, blen = b->len;
+    int n = alen > blen ? alen : blen;
+    uint64_t carry = 0;
+    assert(n + 1 <= PRED_BIG_LIMBS);
+    for (int k = 0; k < n; k++) {
+        uint64_t s = carry;
+        if (k < alen)
+            s += a->limb[k];
+        if (k < blen)
+            s += b->limb[k];
+        r->limb[k] = (uint32_t)s;
+        carry = s >> 32;
+    }
+    r->limb[n] = (uint32_t)carry;
+    r->len = n + 1;
+}
+
+/* |r| = |a| - |b| for |a| >= |b|; r may alias a or b. */
+static void mag_sub(pred_big *r, const pred_big *a, const pred_big *b)
+{
+    int alen = a->len, blen = b->len;
+    uint64_t borrow = 0;
+    for (int k = 0; k < alen; k++) {
+        uint64_t sub = borrow + (k < blen ? b->limb[k] : 0);
+        uint64_t av = a->limb[k];
+        r->limb[k] = (uint32_t)(av - sub);
+        borrow = av < sub;
+    }
+    r->len = alen;
+}
+
+/* r = a + (bneg ? -|b| : |b|) */
+static void signed_add(pred_big *r, const pred_big *a, const pred_big *b, int bneg)
+{
+    int aneg = a->neg;
+    if (aneg == bneg) {
+        mag_add(r, a, b);
+        r->neg = aneg;
+    } else if (mag_cmp(a, b) >= 0) {
+        mag_sub(r, a, b);
+        r->neg = aneg;
+    } else {
+        mag_sub(r, b, a);
+        r->neg = bneg;
+    }
+    trim(r);
+}
+
+void pred_big_add(pred_big *r, const pred_big *a, const pred_big *b)
+{
+    signed_add(r, a, b, b->neg);
+}
+
+void pred_big_sub(pred_big *r, const pred_big *a, const pred_big *b)
+{
+    signed_add(r, a, b, b->len ? !b->neg : 0);
+}
+
+void pred_big_mul(pred_big *r, const pred_big *a, const pred_big *b)
+{
+    assert(r != a && r != b);
+    if (a->len == 0 || b->len == 0) {
+        r->len = 0;
+        r->neg = 0;
+        return;
+    }
+    int n = a->len + b->len;
+    assert(n <= PRED_BIG_LIMBS);
+    memset(r->limb, 0, (size_t)n * sizeof r->limb[0]);
+    for (int i = 0; i < a->len; i++) {
+        uint64_t carry = 0, ai = a->limb[i];
+        for (int j = 0; j < b->len; j++) {
+            uint64_t t = ai * b->limb[j] + r->limb[i + j] + carry;
+            r->limb[i + j] = (uint32_t)t;
+            carry = t >> 32;
+        }
+        r->limb[i + b->len] = (uint32_t)carry;
+    }
+    r->len = n;
+    r->neg = a->neg != b->neg;
+    trim(r);
+}
+
+int pred_big_sign(const pred_big *a)
+{
+    return a->len == 0 ? 0 : (a->neg ? -1 : 1);
+}
+
+double pred_ldexp_keep_sign(double v, long e)
+{
+    if (v == 0.0)
+        return 0.0;
+    int ve;
+    double m = frexp(v, &ve); /* 0.5 <= |m| < 1 */
+    long total = e + ve;
+    double r;
+    if (total > DBL_MAX_EXP)
+        r = DBL_MAX;
+    else if (total < DBL_MIN_EXP - DBL_MANT_DIG)
+        r = DBL_TRUE_MIN;
+    else {
+        r = fabs(ldexp(m, (int)total));
+        if (r == 0.0)
+            r = DBL_TRUE_MIN;
+    }
+    return v < 0.0 ? -r : r;
+}
+
+double pred_big_approx(const pred_big *a, long exp2)
+{
+    if (a->len == 0)
+        return 0.0;
+    /* the top two limbs carry >= 33 significant bits: plenty for an approximation */
+    int k = a->len - 1;
+    double top = (double)a->limb[k];
+    if (k > 0)
+        top = top * 4294967296.0 + (double)a->limb[k - 1];
+    long e = exp2 + 32L * (k > 0 ? k - 1 : 0);
+    return pred_ldexp_keep_sign(a->neg ? -top : top, e);
+}

@@ -1,0 +1,776 @@
+/* Exact geometric predicates: a floating-point filter with a proven error bound, then
+ * adaptive expansion arithmetic, then exact integer arithmetic (docs/predicates.md).
+ *
+ * Stage A (filter): the determinant in doubles; its error is below
+ *     errA * permanent + ETA * (1 + amplification)
+ * where errA is the published relative bound (Shewchuk 1997) or one derived here by
+ * counting roundings, times (1 + 2^-30) slack, and the second term covers products that
+ * underflow (each loses at most 2^-1075 absolutely, magnified by the factors it is later
+ * multiplied with; `amplification` bounds those factors).  Overflow gives inf or NaN,
+ * which never passes the comparison.
+ * Stage B/C (expansions): valid when every coordinate is a multiple of 2^lsb and below
+ * 2^(top+1) with degree*lsb >= -950 and degree*(top+2) <= 960: then every product error
+ * term is representable and nothing overflows.  Coordinates are scaled by a power of two
+ * (which keeps every sign) to get there when possible.  B is the determinant of the
+ * rounded differences, exact when the differences were; C adds the first-order terms of
+ * the difference tails (Shewchuk's stages B and C, with his bounds).
+ * Stage D (integers): all coordinates as integers times 2^lsb, any finite input.
+ */
+#include "predicates/predicates.h"
+
+#include <math.h>
+
+#include "predicates/bigint.h"
+#include "predicates/expansion.h"
+
+#define EPS 0x1p-53
+/* Absorbs the underflow terms in the relative part of the filter bound. */
+#define SLACK (1.0 + 0x1p-30)
+/* Absolute filter slack per unit of amplification: 2^35 times the largest error of an
+ * underflowing product; the term counts stay far below 2^35. */
+#define ETA 0x1p-1040
+
+#define RESULT_ERR ((3.0 + 8.0 * EPS) * EPS)
+
+#define O2D_ERR_A ((3.0 + 16.0 * EPS) * EPS * SLACK)
+#define O2D_ERR_B ((2.0 + 12.0 * EPS) * EPS)
+#define O2D_ERR_C ((9.0 + 64.0 * EPS) * EPS * EPS)
+
+#define ICC_ERR_A ((10.0 + 96.0 * EPS) * EPS * SLACK)
+#define ICC_ERR_B ((4.0 + 48.0 * EPS) * EPS)
+#define ICC_ERR_C ((44.0 + 576.0 * EPS) * EPS * EPS)
+
+#define O3D_ERR_A ((7.0 + 56.0 * EPS) * EPS * SLACK)
+#define O3D_ERR_B ((3.0 + 28.0 * EPS) * EPS)
+#define O3D_ERR_C ((26.0 + 288.0 * EPS) * EPS * EPS)
+
+#define ISP_ERR_A ((16.0 + 224.0 * EPS) * EPS * SLACK)
+#define ISP_ERR_B ((5.0 + 72.0 * EPS) * EPS)
+
+/* A straight-line program whose every monomial carries at most K roundings has error
+ * <= gamma_K * permanent; with the permanent itself evaluated in floating point,
+ * (K + 1) * EPS bounds it (docs/predicates.md).  K = 5 for in_diametral, 19 for
+ * in_equatorial. */
+#define DIAM_ERR_A (6.0 * EPS * SLACK)
+#define EQU_ERR_A (20.0 * EPS * SLACK)
+
+static inline double max2(double a, double b)
+{
+    return a > b ? a : b;
+}
+
+static inline int passes(double det, double bound)
+{
+    return det > bound || -det > bound;
+}
+
+/* ---- input range, scaling ------------------------------------------------------------ */
+
+enum range_kind { RANGE_ZERO, RANGE_FINITE, RANGE_NONFINITE };
+
+typedef struct coord_range {
+    enum range_kind kind;
+    int lsb; /* every coordinate is a multiple of 2^lsb */
+    int top; /* every coordinate is below 2^(top+1) in magnitude */
+} coord_range;
+
+static coord_range scan_range(const double *x, int n)
+{
+    coord_range r = {RANGE_ZERO, 0, 0};
+    for (int i = 0; i < n; i++) {
+        if (!isfinite(x[i])) {
+            r.kind = RANGE_NONFINITE;
+            return r;
+        }
+        if (x[i] == 0.0)
+            continue;
+        int lsb = pred_lsb_exponent(x[i]), top = pred_top_exponent(x[i]);
+        if (r.kind == RANGE_ZERO) {
+            r.kind = RANGE_FINITE;
+            r.lsb = lsb;
+            r.top = top;
+        } else {
+            if (lsb < r.lsb)
+                r.lsb = lsb;
+            if (top > r.top)
+                r.top = top;
+        }
+    }
+    return r;
+}
+
+/* Scales x[0..n) by a power of two 2^*scale (possibly 0) so that expansion arithmetic on a
+ * polynomial of the given degree in these coordinates is exact; 0 when no scale fits. */
+static int fit_for_expansions(double *x, int n, int degree, const coord_range *r, int *scale)
+{
+    int lo = -(950 / degree) - r->lsb;     /* smallest s with degree*(lsb+s) >= -950 */
+    int hi = 960 / degree - 2 - r->top;    /* largest s with degree*(top+s+2) <= 960 */
+    if (lo > hi)
+        return 0;
+    int s = lo > 0 ? lo : (hi < 0 ? hi : 0);
+    *scale = s;
+    if (s != 0) {
+        double f = ldexp(1.0, s);
+        for (int i = 0; i < n; i++)
+            x[i] *= f;
+    }
+    return 1;
+}
+
+/* x - y as an integer in units of 2^lsb. */
+static void big_diff(pred_big *r, double x, double y, int lsb, pred_big *tmp)
+{
+    pred_big_from_double(r, x, lsb);
+    pred_big_from_double(tmp, y, lsb);
+    pred_big_sub(r, r, tmp);
+}
+
+/* r = a*b - c*d */
+static void big_det2(pred_big *r, const pred_big *a, const pred_big *b, const pred_big *c,
+                     const pred_big *d, pred_big *tmp)
+{
+    pred_big_mul(r, a, b);
+    pred_big_mul(tmp, c, d);
+    pred_big_sub(r, r, tmp);
+}
+
+/* r = a*a + b*b (+ c*c when c) */
+static void big_norm2(pred_big *r, const pred_big *a, const pred_big *b, const pred_big *c,
+                      pred_big *tmp)
+{
+    pred_big_mul(r, a, a);
+    pred_big_mul(tmp, b, b);
+    pred_big_add(r, r, tmp);
+    if (c) {
+        pred_big_mul(tmp, c, c);
+        pred_big_add(r, r, tmp);
+    }
+}
+
+/* r += s * a * b  (s = +1 or -1) */
+static void big_addmul(pred_big *r, int s, const pred_big *a, const pred_big *b, pred_big *tmp)
+{
+    pred_big_mul(tmp, a, b);
+    if (s > 0)
+        pred_big_add(r, r, tmp);
+    else
+        pred_big_sub(r, r, tmp);
+}
+
+/* ---- orient2d ------------------------------------------------------------------------ */
+
+static double orient2d_approx(const double *a, const double *b, const double *c,
+                              double *permanent)
+{
+    double detleft = (a[0] - c[0]) * (b[1] - c[1]);
+    double detright = (a[1] - c[1]) * (b[0] - c[0]);
+    *permanent = fabs(detleft) + fabs(detright);
+    return detleft - detright;
+}
+
+/* x holds the coordinates scaled by 2^s, all multiples of 2^lsb. */
+static double orient2d_big(const double *x, int lsb, int s)
+{
+    pred_big acx, acy, bcx, bcy, det, tmp;
+    big_diff(&acx, x[0], x[4], lsb, &tmp);
+    big_diff(&acy, x[1], x[5], lsb, &tmp);
+    big_diff(&bcx, x[2], x[4], lsb, &tmp);
+    big_diff(&bcy, x[3], x[5], lsb, &tmp);
+    big_det2(&det, &acx, &bcy, &acy, &bcx, &tmp);
+    return pred_big_approx(&det, 2L * (lsb - s));
+}
+
+static double orient2d_exact(const double *pa, const double *pb, const double *pc)
+{
+    double x[6] = {pa[0], pa[1], pb[0], pb[1], pc[0], pc[1]};
+    coord_range r = scan_range(x, 6);
+    if (r.kind != RANGE_FINITE)
+        return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int s = 0;
+    if (fit_for_expansions(x, 6, 2, &r, &s)) {
+        const double *a = x, *b = x + 2, *c = x + 4;
+        double permanent;
+        orient2d_approx(a, b, c, &permanent);
+        double acx = a[0] - c[0], bcx = b[0] - c[0], acy = a[1] - c[1], bcy = b[1] - c[1];
+        double e[4];
+        int n = pred_exp_two_two_diff(acx, bcy, acy, bcx, e);
+        double acxt = pred_exp_diff_tail(a[0], c[0], acx);
+        double bcxt = pred_exp_diff_tail(b[0], c[0], bcx);
+        double acyt = pred_exp_diff_tail(a[1], c[1], acy);
+        double bcyt = pred_exp_diff_tail(b[1], c[1], bcy);
+        if (acxt == 0.0 && bcxt == 0.0 && acyt == 0.0 && bcyt == 0.0)
+            return pred_ldexp_keep_sign(pred_exp_top(n, e), -2L * s);
+        double det = pred_exp_estimate(n, e);
+        if (passes(det, O2D_ERR_B * permanent))
+            return pred_ldexp_keep_sign(det, -2L * s);
+        double bound = O2D_ERR_C * permanent + RESULT_ERR * fabs(det);
+        det += (acx * bcyt + bcy * acxt) - (acy * bcxt + bcx * acyt);
+        if (passes(det, bound))
+            return pred_ldexp_keep_sign(det, -2L * s);
+    }
+    return orient2d_big(x, r.lsb + s, s);
+}
+
+double nof_orient2d(const double *a, const double *b, const double *c)
+{
+    double detleft = (a[0] - c[0]) * (b[1] - c[1]);
+    double detright = (a[1] - c[1]) * (b[0] - c[0]);
+    double det = detleft - detright;
+    /* no cancellation: the sign is that of the larger term (rounding keeps signs, and an
+     * underflow to zero only hides a term smaller than any non-zero one) */
+    if ((detleft > 0.0 && detright <= 0.0) || (detleft < 0.0 && detright >= 0.0) ||
+        (detleft == 0.0 && (detright > 0.0 || detright < 0.0)))
+        return det;
+    double permanent = fabs(detleft) + fabs(detright);
+    if (passes(det, O2D_ERR_A * permanent + ETA))
+        return det;
+    return orient2d_exact(a, b, c);
+}
+
+/* ---- shared expansion helpers ---------------------------------------------------------- */
+
+static void negate(int n, double *e)
+{
+    for (int i = 0; i < n; i++)
+        e[i] = -e[i];
+}
+
+/* h = (v[0]^2 + ... + v[dim-1]^2) * e, for elen <= 24 and dim <= 3; h holds 12 elen. */
+static int lift_times(int elen, const double *e, const double *v, int dim, double *h)
+{
+    double tmp[48], sq[3][96], sum2[192];
+    int n[3];
+    for (int k = 0; k < dim; k++)
+        n[k] = pred_exp_scale2(elen, e, v[k], tmp, sq[k]);
+    int ns = pred_exp_sum(n[0], sq[0], n[1], sq[1], dim == 3 ? sum2 : h);
+    if (dim == 3)
+        ns = pred_exp_sum(ns, sum2, n[2], sq[2], h);
+    return ns;
+}
+
+/* h = z1 e1 + z2 e2 + z3 e3 for 4-component e's; h holds 24. */
+static int combine3(const double *e1, int n1, double z1, const double *e2, int n2, double z2,
+                    const double *e3, int n3, double z3, double *h)
+{
+    double t1[8], t2[8], t3[8], t12[16];
+    int m1 = pred_exp_scale(n1, e1, z1, t1);
+    int m2 = pred_exp_scale(n2, e2, z2, t2);
+    int m3 = pred_exp_scale(n3, e3, z3, t3);
+    int m12 = pred_exp_sum(m1, t1, m2, t2, t12);
+    return pred_exp_sum(m12, t12, m3, t3, h);
+}
+
+static int all_zero(const double *t, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (t[i] != 0.0)
+            return 0;
+    return 1;
+}
+
+/* ---- incircle ------------------------------------------------------------------------ */
+
+static double incircle_approx(const double *a, const double *b, const double *c,
+                              const double *d, double *permanent, double *amplification)
+{
+    double adx = a[0] - d[0], ady = a[1] - d[1];
+    double bdx = b[0] - d[0], bdy = b[1] - d[1];
+    double cdx = c[0] - d[0], cdy = c[1] - d[1];
+    double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy, alift = adx * adx + ady * ady;
+    double cdxady = cdx * ady, adxcdy = adx * cdy, blift = bdx * bdx + bdy * bdy;
+    double adxbdy = adx * bdy, bdxady = bdx * ady, clift = cdx * cdx + cdy * cdy;
+    *permanent = (fabs(bdxcdy) + fabs(cdxbdy)) * alift + (fabs(cdxady) + fabs(adxcdy)) * blift +
+                 (fabs(adxbdy) + fabs(bdxady)) * clift;
+    /* an underflowed minor product is multiplied by a lift, an underflowed square by a
+     * minor, and |minor| <= (sum of two lifts) / 2 */
+    *amplification = max2(max2(alift, blift), clift);
+    return alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+}
+
+static double incircle_big(const double *x, int lsb, int s)
+{
+    pred_big d[6], bc, ca, ab, lift, det, tmp, tmp2;
+    for (int i = 0; i < 6; i++)
+        big_diff(&d[i], x[i], x[6 + i % 2], lsb, &tmp);
+    /* d[0..5] = adx ady bdx bdy cdx cdy */
+    big_det2(&bc, &d[2], &d[5], &d[4], &d[3], &tmp);
+    big_det2(&ca, &d[4], &d[1], &d[0], &d[5], &tmp);
+    big_det2(&ab, &d[0], &d[3], &d[2], &d[1], &tmp);
+    det.len = 0;
+    det.neg = 0;
+    const pred_big *minor[3] = {&bc, &ca, &ab};
+    for (int k = 0; k < 3; k++) {
+        big_norm2(&lift, &d[2 * k], &d[2 * k + 1], NULL, &tmp);
+        big_addmul(&det, 1, &lift, minor[k], &tmp2);
+    }
+    return pred_big_approx(&det, 4L * (lsb - s));
+}
+
+static double incircle_exact(const double *pa, const double *pb, const double *pc,
+                             const double *pd)
+{
+    double x[8] = {pa[0], pa[1], pb[0], pb[1], pc[0], pc[1], pd[0], pd[1]};
+    coord_range r = scan_range(x, 8);
+    if (r.kind != RANGE_FINITE)
+        return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int s = 0;
+    if (fit_for_expansions(x, 8, 4, &r, &s)) {
+        const double *a = x, *b = x + 2, *c = x + 4, *d = x + 6;
+        double permanent, amp;
+        incircle_approx(a, b, c, d, &permanent, &amp);
+        double adx = a[0] - d[0], ady = a[1] - d[1];
+        double bdx = b[0] - d[0], bdy = b[1] - d[1];
+        double cdx = c[0] - d[0], cdy = c[1] - d[1];
+        double bc[4], ca[4], ab[4], adet[32], bdet[32], cdet[32], abdet[64], det_e[96];
+        int nbc = pred_exp_two_two_diff(bdx, cdy, cdx, bdy, bc);
+        int nca = pred_exp_two_two_diff(cdx, ady, adx, cdy, ca);
+        int nab = pred_exp_two_two_diff(adx, bdy, bdx, ady, ab);
+        double av[2] = {adx, ady}, bv[2] = {bdx, bdy}, cv[2] = {cdx, cdy};
+        int na = lift_times(nbc, bc, av, 2, adet);
+        int nb = lift_times(nca, ca, bv, 2, bdet);
+        int nc = lift_times(nab, ab, cv, 2, cdet);
+        int nabd = pred_exp_sum(na, adet, nb, bdet, abdet);
+        int n = pred_exp_sum(nabd, abdet, nc, cdet, det_e);
+        double t[6] = {
+            pred_exp_diff_tail(a[0], d[0], adx), pred_exp_diff_tail(a[1], d[1], ady),
+            pred_exp_diff_tail(b[0], d[0], bdx), pred_exp_diff_tail(b[1], d[1], bdy),
+            pred_exp_diff_tail(c[0], d[0], cdx), pred_exp_diff_tail(c[1], d[1], cdy)};
+        if (all_zero(t, 6))
+            return pred_ldexp_keep_sign(pred_exp_top(n, det_e), -4L * s);
+        double det = pred_exp_estimate(n, det_e);
+        if (passes(det, ICC_ERR_B * permanent))
+            return pred_ldexp_keep_sign(det, -4L * s);
+        double adxt = t[0], adyt = t[1], bdxt = t[2], bdyt = t[3], cdxt = t[4], cdyt = t[5];
+        double bound = ICC_ERR_C * permanent + RESULT_ERR * fabs(det);
+        /* first-order terms of the tails: d(lift) * minor + lift * d(minor) */
+        det += ((adx * adx + ady * ady) * ((bdx * cdyt + cdy * bdxt) - (bdy * cdxt + cdx * bdyt)) +
+                2.0 * (adx * adxt + ady * adyt) * (bdx * cdy - bdy * cdx)) +
+               ((bdx * bdx + bdy * bdy) * ((cdx * adyt + ady * cdxt) - (cdy * adxt + adx * cdyt)) +
+                2.0 * (bdx * bdxt + bdy * bdyt) * (cdx * ady - cdy * adx)) +
+               ((cdx * cdx + cdy * cdy) * ((adx * bdyt + bdy * adxt) - (ady * bdxt + bdx * adyt)) +
+                2.0 * (cdx * cdxt + cdy * cdyt) * (adx * bdy - ady * bdx));
+        if (passes(det, bound))
+            return pred_ldexp_keep_sign(det, -4L * s);
+    }
+    return incircle_big(x, r.lsb + s, s);
+}
+
+double nof_incircle(const double *a, const double *b, const double *c, const double *d)
+{
+    double permanent, amp;
+    double det = incircle_approx(a, b, c, d, &permanent, &amp);
+    if (passes(det, ICC_ERR_A * permanent + ETA * (1.0 + amp)))
+        return det;
+    return incircle_exact(a, b, c, d);
+}
+
+/* ---- orient3d ------------------------------------------------------------------------ */
+
+static double orient3d_approx(const double *a, const double *b, const double *c,
+                              const double *d, double *permanent, double *amplification)
+{
+    double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+    double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+    double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+    double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+    double cdxady = cdx * ady, adxcdy = adx * cdy;
+    double adxbdy = adx * bdy, bdxady = bdx * ady;
+    double az = fabs(adz), bz = fabs(bdz), cz = fabs(cdz);
+    *permanent = (fabs(bdxcdy) + fabs(cdxbdy)) * az + (fabs(cdxady) + fabs(adxcdy)) * bz +
+                 (fabs(adxbdy) + fabs(bdxady)) * cz;
+    /* an underflowed xy product is multiplied by a z difference */
+    *amplification = max2(max2(az, bz), cz);
+    return adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+}
+
+static double orient3d_big(const double *x, int lsb, int s)
+{
+    pred_big d[9], minor, det, tmp, tmp2;
+    for (int i = 0; i < 9; i++)
+        big_diff(&d[i], x[i], x[9 + i % 3], lsb, &tmp);
+    /* d[3k + j] = coordinate j of point k minus that of the fourth point */
+    det.len = 0;
+    det.neg = 0;
+    for (int k = 0; k < 3; k++) {
+        const pred_big *p = &d[3 * ((k + 1) % 3)], *q = &d[3 * ((k + 2) % 3)];
+        big_det2(&minor, &p[0], &q[1], &q[0], &p[1], &tmp);
+        big_addmul(&det, 1, &d[3 * k + 2], &minor, &tmp2);
+    }
+    return pred_big_approx(&det, 3L * (lsb - s));
+}
+
+static double orient3d_exact(const double *pa, const double *pb, const double *pc,
+                             const double *pd)
+{
+    double x[12] = {pa[0], pa[1], pa[2], pb[0], pb[1], pb[2],
+                    pc[0], pc[1], pc[2], pd[0], pd[1], pd[2]};
+    coord_range r = scan_range(x, 12);
+    if (r.kind != RANGE_FINITE)
+        return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int s = 0;
+    if (fit_for_expansions(x, 12, 3, &r, &s)) {
+        const double *a = x, *b = x + 3, *c = x + 6, *d = x + 9;
+        double permanent, amp;
+        orient3d_approx(a, b, c, d, &permanent, &amp);
+        double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+        double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+        double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+        double bc[4], ca[4], ab[4], adet[8], bdet[8], cdet[8], abdet[16], det_e[24];
+        int nbc = pred_exp_two_two_diff(bdx, cdy, cdx, bdy, bc);
+        int nca = pred_exp_two_two_diff(cdx, ady, adx, cdy, ca);
+        int nab = pred_exp_two_two_diff(adx, bdy, bdx, ady, ab);
+        int na = pred_exp_scale(nbc, bc, adz, adet);
+        int nb = pred_exp_scale(nca, ca, bdz, bdet);
+        int nc = pred_exp_scale(nab, ab, cdz, cdet);
+        int nabd = pred_exp_sum(na, adet, nb, bdet, abdet);
+        int n = pred_exp_sum(nabd, abdet, nc, cdet, det_e);
+        double t[9];
+        for (int k = 0; k < 3; k++) {
+            t[3 * k] = pred_exp_diff_tail(x[3 * k], d[0], x[3 * k] - d[0]);
+            t[3 * k + 1] = pred_exp_diff_tail(x[3 * k + 1], d[1], x[3 * k + 1] - d[1]);
+            t[3 * k + 2] = pred_exp_diff_tail(x[3 * k + 2], d[2], x[3 * k + 2] - d[2]);
+        }
+        if (all_zero(t, 9))
+            return pred_ldexp_keep_sign(pred_exp_top(n, det_e), -3L * s);
+        double det = pred_exp_estimate(n, det_e);
+        if (passes(det, O3D_ERR_B * permanent))
+            return pred_ldexp_keep_sign(det, -3L * s);
+        double adxt = t[0], adyt = t[1], adzt = t[2], bdxt = t[3], bdyt = t[4], bdzt = t[5];
+        double cdxt = t[6], cdyt = t[7], cdzt = t[8];
+        double bound = O3D_ERR_C * permanent + RESULT_ERR * fabs(det);
+        det += (adz * ((bdx * cdyt + cdy * bdxt) - (bdy * cdxt + cdx * bdyt)) +
+                adzt * (bdx * cdy - bdy * cdx)) +
+               (bdz * ((cdx * adyt + ady * cdxt) - (cdy * adxt + adx * cdyt)) +
+                bdzt * (cdx * ady - cdy * adx)) +
+               (cdz * ((adx * bdyt + bdy * adxt) - (ady * bdxt + bdx * adyt)) +
+                cdzt * (adx * bdy - ady * bdx));
+        if (passes(det, bound))
+            return pred_ldexp_keep_sign(det, -3L * s);
+    }
+    return orient3d_big(x, r.lsb + s, s);
+}
+
+double nof_orient3d(const double *a, const double *b, const double *c, const double *d)
+{
+    double permanent, amp;
+    double det = orient3d_approx(a, b, c, d, &permanent, &amp);
+    if (passes(det, O3D_ERR_A * permanent + ETA * (1.0 + amp)))
+        return det;
+    return orient3d_exact(a, b, c, d);
+}
+
+/* ---- insphere ------------------------------------------------------------------------ */
+
+static double insphere_approx(const double *a, const double *b, const double *c,
+                              const double *d, const double *e, double *permanent,
+                              double *amplification)
+{
+    double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
+    double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
+    double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
+    double aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
+    double bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
+    double cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
+    double dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
+    double aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
+    double bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
+    double abc = aez * bc - bez * ac + cez * ab;
+    double bcd = bez * cd - cez * bd + dez * bc;
+    double cda = cez * da + dez * ac + aez * cd;
+    double dab = dez * ab + aez * bd + bez * da;
+    double alift = aex * aex + aey * aey + aez * aez;
+    double blift = bex * bex + bey * bey + bez * bez;
+    double clift = cex * cex + cey * cey + cez * cez;
+    double dlift = dex * dex + dey * dey + dez * dez;
+    double az = fabs(aez), bz = fabs(bez), cz = fabs(cez), dz = fabs(dez);
+    double pab = fabs(aexbey) + fabs(bexaey), pbc = fabs(bexcey) + fabs(cexbey);
+    double pcd = fabs(cexdey) + fabs(dexcey), pda = fabs(dexaey) + fabs(aexdey);
+    double pac = fabs(aexcey) + fabs(cexaey), pbd = fabs(bexdey) + fabs(dexbey);
+    *permanent = (pcd * bz + pbd * cz + pbc * dz) * alift + (pda * cz + pac * dz + pcd * az) * blift +
+                 (pab * dz + pbd * az + pda * bz) * clift + (pbc * az + pac * bz + pab * cz) * dlift;
+    /* an underflowed product is multiplied by at most 6 M^3 with M^2 <= max lift, and
+     * M^3 <= L + L^2 */
+    double maxlift = max2(max2(alift, blift), max2(clift, dlift));
+    *amplification = maxlift * (1.0 + maxlift);
+    return (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+}
+
+static double insphere_big(const double *x, int lsb, int s)
+{
+    pred_big d[12], minor[6], cof, lift, det, tmp, tmp2;
+    for (int i = 0; i < 12; i++)
+        big_diff(&d[i], x[i], x[12 + i % 3], lsb, &tmp);
+    /* d[3k + j]: coordinate j of point k (a, b, c, d) minus that of e.  The xy minors
+     * m(p, q) = p.x q.y - q.x p.y for the pairs ab bc cd da ac bd. */
+    static const int pair[6][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}, {1, 3}};
+    for (int k = 0; k < 6; k++) {
+        const pred_big *p = &d[3 * pair[k][0]], *q = &d[3 * pair[k][1]];
+        big_det2(&minor[k], &p[0], &q[1], &q[0], &p[1], &tmp);
+    }
+    enum { AB, BC, CD, DA, AC, BD };
+    /* det = dlift abc - clift dab + blift cda - alift bcd, each cofactor z1 m1 + z2 m2 +
+     * z3 m3 with the signs below */
+    static const struct { int lift, sign, z[3], m[3], ms[3]; } term[4] = {
+        {3, +1, {0, 1, 2}, {BC, AC, AB}, {+1, -1, +1}}, /* abc */
+        {2, -1, {3, 0, 1}, {AB, BD, DA}, {+1, +1, +1}}, /* dab */
+        {1, +1, {2, 3, 0}, {DA, AC, CD}, {+1, +1, +1}}, /* cda */
+        {0, -1, {1, 2, 3}, {CD, BD, BC}, {+1, -1, +1}}, /* bcd */
+    };
+    det.len = 0;
+    det.neg = 0;
+    for (int t = 0; t < 4; t++) {
+        cof.len = 0;
+        cof.neg = 0;
+        for (int j = 0; j < 3; j++)
+            big_addmul(&cof, term[t].ms[j], &d[3 * term[t].z[j] + 2], &minor[term[t].m[j]], &tmp);
+        int p = term[t].lift;
+        big_norm2(&lift, &d[3 * p], &d[3 * p + 1], &d[3 * p + 2], &tmp);
+        big_addmul(&det, term[t].sign, &lift, &cof, &tmp2);
+    }
+    return pred_big_approx(&det, 5L * (lsb - s));
+}
+
+static double insphere_exact(const double *pa, const double *pb, const double *pc,
+                             const double *pd, const double *pe)
+{
+    double x[15];
+    const double *p[5] = {pa, pb, pc, pd, pe};
+    for (int k = 0; k < 5; k++)
+        for (int j = 0; j < 3; j++)
+            x[3 * k + j] = p[k][j];
+    coord_range r = scan_range(x, 15);
+    if (r.kind != RANGE_FINITE)
+        return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int s = 0;
+    if (fit_for_expansions(x, 15, 5, &r, &s)) {
+        const double *e = x + 12;
+        double permanent, amp;
+        insphere_approx(x, x + 3, x + 6, x + 9, e, &permanent, &amp);
+        double v[4][3], t[12];
+        for (int k = 0; k < 4; k++)
+            for (int j = 0; j < 3; j++) {
+                v[k][j] = x[3 * k + j] - e[j];
+                t[3 * k + j] = pred_exp_diff_tail(x[3 * k + j], e[j], v[k][j]);
+            }
+        static const int pair[6][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}, {1, 3}};
+        double m[6][4];
+        int nm[6];
+        for (int k = 0; k < 6; k++) {
+            const double *p0 = v[pair[k][0]], *q0 = v[pair[k][1]];
+            nm[k] = pred_exp_two_two_diff(p0[0], q0[1], q0[0], p0[1], m[k]);
+        }
+        enum { AB, BC, CD, DA, AC, BD };
+        double cof[24], part[4][288], half[2][576], det_e[1152];
+        int ncof, npart[4];
+        /* abc = aez bc - bez ac + cez ab, bcd = bez cd - cez bd + dez bc,
+         * cda = cez da + dez ac + aez cd, dab = dez ab + aez bd + bez da;
+         * det = dlift abc - clift dab + blift cda - alift bcd */
+        ncof = combine3(m[BC], nm[BC], v[0][2], m[AC], nm[AC], -v[1][2], m[AB], nm[AB], v[2][2], cof);
+        npart[0] = lift_times(ncof, cof, v[3], 3, part[0]);
+        ncof = combine3(m[AB], nm[AB], v[3][2], m[BD], nm[BD], v[0][2], m[DA], nm[DA], v[1][2], cof);
+        npart[1] = lift_times(ncof, cof, v[2], 3, part[1]);
+        negate(npart[1], part[1]);
+        ncof = combine3(m[DA], nm[DA], v[2][2], m[AC], nm[AC], v[3][2], m[CD], nm[CD], v[0][2], cof);
+        npart[2] = lift_times(ncof, cof, v[1], 3, part[2]);
+        ncof = combine3(m[CD], nm[CD], v[1][2], m[BD], nm[BD], -v[2][2], m[BC], nm[BC], v[3][2], cof);
+        npart[3] = lift_times(ncof, cof, v[0], 3, part[3]);
+        negate(npart[3], part[3]);
+        int nh0 = pred_exp_sum(npart[0], part[0], npart[1], part[1], half[0]);
+        int nh1 = pred_exp_sum(npart[2], part[2], npart[3], part[3], half[1]);
+        int n = pred_exp_sum(nh0, half[0], nh1, half[1], det_e);
+        if (all_zero(t, 12))
+            return pred_ldexp_keep_sign(pred_exp_top(n, det_e), -5L * s);
+        double det = pred_exp_estimate(n, det_e);
+        if (passes(det, ISP_ERR_B * permanent))
+            return pred_ldexp_keep_sign(det, -5L * s);
+    }
+    return insphere_big(x, r.lsb + s, s);
+}
+
+double nof_insphere(const double *a, const double *b, const double *c, const double *d,
+                    const double *e)
+{
+    double permanent, amp;
+    double det = insphere_approx(a, b, c, d, e, &permanent, &amp);
+    if (passes(det, ISP_ERR_A * permanent + ETA * (1.0 + amp)))
+        return det;
+    return insphere_exact(a, b, c, d, e);
+}
+
+/* ---- in_diametral -------------------------------------------------------------------- */
+
+static double diametral_big(int dim, const double *x, int lsb, int s)
+{
+    pred_big qa, qb, det, tmp;
+    det.len = 0;
+    det.neg = 0;
+    for (int j = 0; j < dim; j++) {
+        big_diff(&qa, x[2 * dim + j], x[j], lsb, &tmp);
+        big_diff(&qb, x[2 * dim + j], x[dim + j], lsb, &tmp);
+        big_addmul(&det, -1, &qa, &qb, &tmp);
+    }
+    return pred_big_approx(&det, 2L * (lsb - s));
+}
+
+static double diametral_exact(int dim, const double *pa, const double *pb, const double *pq)
+{
+    double x[9];
+    for (int j = 0; j < dim; j++) {
+        x[j] = pa[j];
+        x[dim + j] = pb[j];
+        x[2 * dim + j] = pq[j];
+    }
+    int n = 3 * dim;
+    coord_range r = scan_range(x, n);
+    if (r.kind != RANGE_FINITE)
+        return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int s = 0;
+    if (fit_for_expansions(x, n, 2, &r, &s)) {
+        const double *a = x, *b = x + dim, *q = x + 2 * dim;
+        double acc[2][6], term[2];
+        int len = 0, cur = 0, exact_diffs = 1;
+        for (int j = 0; j < dim; j++) {
+            double qa = q[j] - a[j], qb = q[j] - b[j];
+            if (pred_exp_diff_tail(q[j], a[j], qa) != 0.0 || pred_exp_diff_tail(q[j], b[j], qb) != 0.0)
+                exact_diffs = 0;
+            pred_exp_two_product(-qa, qb, &term[1], &term[0]);
+            len = pred_exp_sum(len, acc[cur], 2, term, acc[1 - cur]);
+            cur = 1 - cur;
+        }
+        if (exact_diffs)
+            return pred_ldexp_keep_sign(pred_exp_top(len, acc[cur]), -2L * s);
+    }
+    return diametral_big(dim, x, r.lsb + s, s);
+}
+
+double nof_in_diametral(int dim, const double *a, const double *b, const double *q)
+{
+    if (dim != 2 && dim != 3)
+        return NAN;
+    double det = 0.0, permanent = 0.0;
+    for (int j = 0; j < dim; j++) {
+        double t = (q[j] - a[j]) * (q[j] - b[j]);
+        det -= t;
+        permanent += fabs(t);
+    }
+    if (passes(det, DIAM_ERR_A * permanent + ETA))
+        return det;
+    return diametral_exact(dim, a, b, q);
+}
+
+/* ---- in_equatorial ------------------------------------------------------------------- */
+
+/* With p = q - a, u = b - a, v = c - a, w = u x v, the circumcentre of abc is
+ * a + N / (2 |w|^2), N = |u|^2 (v x w) + |v|^2 (w x u), so q is strictly inside the
+ * equatorial sphere iff |p - N/(2|w|^2)|^2 < |N|^2 / (4 |w|^4), i.e. iff
+ * p.N - |w|^2 |p|^2 > 0.  For collinear a, b, c (w = 0) the expression vanishes: 0. */
+static double equatorial_approx(const double *a, const double *b, const double *c,
+                                const double *q, double *permanent, double *amplification)
+{
+    double p[3], u[3], v[3], ap[3], au[3], av[3];
+    double m = 0.0;
+    for (int j = 0; j < 3; j++) {
+        p[j] = q[j] - a[j];
+        u[j] = b[j] - a[j];
+        v[j] = c[j] - a[j];
+        ap[j] = fabs(p[j]);
+        au[j] = fabs(u[j]);
+        av[j] = fabs(v[j]);
+        m = max2(m, max2(ap[j], max2(au[j], av[j])));
+    }
+    /* every value comes with its permanent (the same program on absolute values, with
+     * subtractions turned into additions) */
+    double w[3], pw[3];
+    for (int j = 0; j < 3; j++) {
+        int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+        double t1 = u[j1] * v[j2], t2 = u[j2] * v[j1];
+        w[j] = t1 - t2;
+        pw[j] = fabs(t1) + fabs(t2);
+    }
+    double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    double vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    double pp = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+    double ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    double pww = pw[0] * pw[0] + pw[1] * pw[1] + pw[2] * pw[2];
+    double pn = 0.0, ppn = 0.0;
+    for (int j = 0; j < 3; j++) {
+        int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+        double vxw = v[j1] * w[j2] - v[j2] * w[j1];
+        double pvxw = av[j1] * pw[j2] + av[j2] * pw[j1];
+        double wxu = w[j1] * u[j2] - w[j2] * u[j1];
+        double pwxu = pw[j1] * au[j2] + pw[j2] * au[j1];
+        double n = uu * vxw + vv * wxu;
+        double pnj = uu * pvxw + vv * pwxu;
+        pn += p[j] * n;
+        ppn += ap[j] * pnj;
+    }
+    *permanent = ppn + pww * pp;
+    /* degree 6: an underflowed product is multiplied by at most ~100 M^4 */
+    double m2 = m * m;
+    *amplification = 1024.0 * m2 * m2;
+    return pn - ww * pp;
+}
+
+static double equatorial_big(const double *x, int lsb, int s)
+{
+    /* x: a b c q */
+    pred_big p[3], u[3], v[3], w[3], uu, vv, pp, ww, pn, t1, t2, n, tmp, tmp2;
+    for (int j = 0; j < 3; j++) {
+        big_diff(&p[j], x[9 + j], x[j], lsb, &tmp);
+        big_diff(&u[j], x[3 + j], x[j], lsb, &tmp);
+        big_diff(&v[j], x[6 + j], x[j], lsb, &tmp);
+    }
+    for (int j = 0; j < 3; j++) {
+        int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+        big_det2(&w[j], &u[j1], &v[j2], &u[j2], &v[j1], &tmp);
+    }
+    big_norm2(&uu, &u[0], &u[1], &u[2], &tmp);
+    big_norm2(&vv, &v[0], &v[1], &v[2], &tmp);
+    big_norm2(&pp, &p[0], &p[1], &p[2], &tmp);
+    big_norm2(&ww, &w[0], &w[1], &w[2], &tmp);
+    pn.len = 0;
+    pn.neg = 0;
+    for (int j = 0; j < 3; j++) {
+        int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+        big_det2(&t1, &v[j1], &w[j2], &v[j2], &w[j1], &tmp); /* (v x w)_j */
+        big_det2(&t2, &w[j1], &u[j2], &w[j2], &u[j1], &tmp); /* (w x u)_j */
+        pred_big_mul(&n, &uu, &t1);
+        big_addmul(&n, 1, &vv, &t2, &tmp);
+        big_addmul(&pn, 1, &p[j], &n, &tmp2);
+    }
+    big_addmul(&pn, -1, &ww, &pp, &tmp);
+    return pred_big_approx(&pn, 6L * (lsb - s));
+}
+
+static double equatorial_exact(const double *pa, const double *pb, const double *pc,
+                               const double *pq)
+{
+    double x[12];
+    const double *pt[4] = {pa, pb, pc, pq};
+    for (int k = 0; k < 4; k++)
+        for (int j = 0; j < 3; j++)
+            x[3 * k + j] = pt[k][j];
+    coord_range r = scan_range(x, 12);
+    if (r.kind != RANGE_FINITE)
+        return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    return equatorial_big(x, r.lsb, 0);
+}
+
+double nof_in_equatorial(const double *a, const double *b, const double *c, const double *q)
+{
+    double permanent, amp;
+    double det = equatorial_approx(a, b, c, q, &permanent, &amp);
+    if (passes(det, EQU_ERR_A * permanent + ETA * (1.0 + amp)))
+        return det;
+    return equatorial_exact(a, b, c, q);
+}
+
+const nof_predicates nof_predicates_table = {
+    .struct_size = sizeof(nof_predicates),
+    .orient2d = nof_orient2d,
+    .incircle = nof_incircle,
+    .orient3d = nof_orient3d,
+    .insphere = nof_insphere,
+    .in_diametral = nof_in_diametral,
+    .in_equatorial = nof_in_equatorial,
+};
