@@ -427,6 +427,84 @@ static int check_plc_closed(const char *path, const nof_plc_facets *pf, long bas
     return rc;
 }
 
+/* A region or hole point exactly on a segment or vertex lies in no region (exact). */
+static int check_seeds_2d(const char *path, const nof_mesh *m, long base, const geom_lines *gl,
+                          nof_error *err)
+{
+    long nholes = 0;
+    for (nof_idx s = 0; s < m->nseeds; s++) {
+        const double *p = m->seed_xyz + 2 * (size_t)s;
+        int hole = m->seed_region[s] == NOF_NONE;
+        const char *what = hole ? "hole" : "region point";
+        long id = (hole ? nholes : s - nholes) + base; /* holes come first in the file */
+        nholes += hole;
+        for (nof_idx j = 0; j < m->nb; j++) {
+            const double *a = m->xyz + 2 * (size_t)m->bverts[2 * j],
+                         *b = m->xyz + 2 * (size_t)m->bverts[2 * j + 1];
+            if (p[0] < fmin(a[0], b[0]) || p[0] > fmax(a[0], b[0]) || p[1] < fmin(a[1], b[1]) ||
+                p[1] > fmax(a[1], b[1]) || nof_orient2d(a, b, p) != 0)
+                continue; /* collinear and inside the box: on the closed segment */
+            return nof_error_set(err, NOF_EGEOM, "%s:%d: %s %ld lies on segment %ld", path,
+                                 gl->seed[s], what, id, (long)j + base);
+        }
+    }
+    return 0;
+}
+
+typedef struct facet_key {
+    const nof_idx *v; /* sorted vertex ids */
+    nof_idx n;
+    int32_t f;
+} facet_key;
+
+static int facet_key_cmp(const void *x, const void *y)
+{
+    const facet_key *p = x, *q = y;
+    if (p->n != q->n)
+        return p->n < q->n ? -1 : 1;
+    for (nof_idx i = 0; i < p->n; i++)
+        if (p->v[i] != q->v[i])
+            return p->v[i] < q->v[i] ? -1 : 1;
+    return (p->f > q->f) - (p->f < q->f);
+}
+
+static int idx_cmp(const void *x, const void *y)
+{
+    nof_idx a = *(const nof_idx *)x, b = *(const nof_idx *)y;
+    return (a > b) - (a < b);
+}
+
+/* The same polygon given twice (in any order or orientation). */
+static int check_plc_repeats(const char *path, const nof_plc_facets *pf, long base,
+                             const geom_lines *gl, nof_error *err)
+{
+    size_t nv = (size_t)(pf->nfacets ? pf->poly_off[pf->nfacets] : 0);
+    nof_idx *v = nof_xrealloc_array(NULL, nv, sizeof *v);
+    facet_key *k = nof_xrealloc_array(NULL, (size_t)pf->nfacets, sizeof *k);
+    int rc = 0;
+    if (!v || !k) {
+        free(v);
+        free(k);
+        return oom(path, err);
+    }
+    if (nv)
+        memcpy(v, pf->poly_verts, nv * sizeof *v);
+    for (int32_t f = 0; f < pf->nfacets; f++) {
+        nof_idx o = pf->poly_off[f], n = pf->poly_off[f + 1] - o;
+        qsort(v + o, (size_t)n, sizeof *v, idx_cmp);
+        k[f] = (facet_key){v + o, n, f};
+    }
+    qsort(k, (size_t)pf->nfacets, sizeof *k, facet_key_cmp);
+    for (int32_t i = 1; i < pf->nfacets && rc == 0; i++)
+        if (k[i].n == k[i - 1].n && memcmp(k[i].v, k[i - 1].v, sizeof *v * (size_t)k[i].n) == 0)
+            rc = nof_error_set(err, NOF_EGEOM, "%s:%d: facet %ld repeats facet %ld", path,
+                               gl->ent[pf->tri_off[k[i].f]], (long)k[i].f + base,
+                               (long)k[i - 1].f + base);
+    free(v);
+    free(k);
+    return rc;
+}
+
 /* .ele next to a .node: elements with the first attribute as region. */
 static int read_ele(const char *path, nof_mesh *m, long base, nof_error *err)
 {
@@ -625,10 +703,15 @@ int nof_read_geometry_facets(const char *path, nof_mesh **out, cJSON **suggested
                          : read_facets(&L, m, base, pf, &gl, err);
         if (rc || (rc = read_seeds(&L, m, &gl, err)))
             goto done;
-        if (m->dim == 2)
+        if (m->dim == 2) {
             rc = io_validate_pslg(m, path, gl.vert, gl.ent, err);
-        else
-            rc = check_plc_closed(path, pf, base, &gl, err);
+            if (rc == 0)
+                rc = check_seeds_2d(path, m, base, &gl, err);
+        } else {
+            rc = check_plc_repeats(path, pf, base, &gl, err);
+            if (rc == 0)
+                rc = check_plc_closed(path, pf, base, &gl, err);
+        }
         if (rc)
             goto done;
         /* every vertex must be used by the PSLG / PLC */

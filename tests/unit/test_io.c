@@ -456,6 +456,9 @@ static const bad_case bad_cases[] = {
     {"unknown-extension.xyz", NOF_EUNSUP,
      "unknown-extension.xyz: unknown geometry format (expected .poly or .node)"},
     {"missing.poly", NOF_EIO, "missing.poly: cannot open: No such file or directory"},
+    {"seed-on-segment.poly", NOF_EGEOM, "seed-on-segment.poly:14: region point 1 lies on segment 1"},
+    {"hole-on-vertex.poly", NOF_EGEOM, "hole-on-vertex.poly:13: hole 1 lies on segment 2"},
+    {"repeated-facet-3d.poly", NOF_EGEOM, "repeated-facet-3d.poly:24: facet 7 repeats facet 1"},
     {"open-surface-3d.poly", NOF_EGEOM,
      "open-surface-3d.poly:12: edge 1-4 of facet 1 belongs to no other facet (the surface is "
      "not closed)"},
