@@ -132,4 +132,53 @@ if command -v tetgen >/dev/null 2>&1 && [ -f "$geo" ]; then
     done
 fi
 
+# meshes of shared 2D geometries made by the shipped isotropic pipeline, checked against
+# their geometry (noffset check --geometry / verify.py --pslg); skipped when the pipeline
+# cannot run in this tree
+pipe="$top/pipelines/2d-isotropic.json"
+for g in nmos locos corner-tests; do
+    poly="$top/../shared/geometry/$g.poly"
+    [ -f "$pipe" ] && [ -f "$poly" ] || continue
+    if "$NOFFSET" run "$pipe" -i "$poly" -o "$tmp/$g.msh" --format msh22 -q >/dev/null 2>&1; then
+        "$NOFFSET" check "$tmp/$g.msh" --geometry "$poly" >"$tmp/out" 2>&1
+        got=$?
+        ref=-
+        if [ $have_verify = 1 ]; then
+            "$PY" "$VERIFY" "$tmp/$g.msh" --pslg "$poly" >/dev/null 2>&1
+            ref=$?
+        fi
+        if [ "$got" -le 1 ] && { [ "$ref" = - ] || [ "$got" = "$ref" ]; }; then
+            echo "ok   pipeline-$g --geometry (noffset $got, verify.py $ref)"
+        else
+            echo "FAIL pipeline-$g --geometry (noffset $got, verify.py $ref)"
+            sed 's/^/    | /' "$tmp/out" | head -n 12
+            fails=$((fails + 1))
+        fi
+        # one triangle relabelled into another region: conformity must fail
+        "$PY" - "$tmp/$g.msh" "$tmp/$g-relabel.msh" <<'PYEOF'
+import sys
+lines = open(sys.argv[1]).read().split("\n")
+i0 = lines.index("$Elements") + 2
+tri = [i for i in range(i0, lines.index("$EndElements")) if lines[i].split()[1] == "2"]
+tags = sorted({lines[i].split()[3] for i in tri})
+f = lines[tri[0]].split()
+other = [t for t in tags if t != f[3]][0]
+f[3] = f[4] = other
+lines[tri[0]] = " ".join(f)
+open(sys.argv[2], "w").write("\n".join(lines))
+PYEOF
+        "$NOFFSET" check "$tmp/$g-relabel.msh" --geometry "$poly" >"$tmp/out" 2>&1
+        got=$?
+        if [ $got = 1 ] && grep -q "^conformity:  FAIL" "$tmp/out"; then
+            echo "ok   pipeline-$g relabelled element fails conformity"
+        else
+            echo "FAIL pipeline-$g relabelled element (noffset $got)"
+            sed 's/^/    | /' "$tmp/out" | head -n 6
+            fails=$((fails + 1))
+        fi
+    else
+        echo "note: pipeline could not mesh $g, skipped"
+    fi
+done
+
 [ $fails = 0 ]
