@@ -179,7 +179,6 @@ void bmcdt_engine_free(bmcdt_engine *e)
     free(e->layer);
     free(e->layer_split);
     free(e->queue);
-    free(e->flipq);
     free(e->given_up);
     memset(e, 0, sizeof *e);
 }
@@ -263,55 +262,6 @@ static int is_given_up(const bmcdt_engine *e, nof_idx a, nof_idx b)
     return 0;
 }
 
-/* Lawson flips of the queued unlocked edges until all are locally Delaunay. */
-static int legalize(bmcdt_engine *e)
-{
-    const nof_dt2_api *k = e->k;
-    while (e->nflipq > 0) {
-        e->nflipq--;
-        nof_idx u = e->flipq[2 * e->nflipq], w = e->flipq[2 * e->nflipq + 1];
-        nof_idx h = k->find_edge(e->dt, u, w);
-        if (h < 0 || k->edge_locked(e->dt, h, NULL, NULL))
-            continue;
-        nof_idx t = h / 3, h2 = k->neighbor(e->dt, h), t2 = h2 / 3;
-        if (k->is_infinite(e->dt, t) || k->is_infinite(e->dt, t2) || k->edge_is_delaunay(e->dt, h))
-            continue;
-        nof_idx x = k->tri_vertex(e->dt, t, (int)(h % 3)), y = k->tri_vertex(e->dt, t2, (int)(h2 % 3));
-        if (k->flip(e->dt, h))
-            continue; /* not strictly convex: such an edge is locally Delaunay anyway */
-        const nof_idx quad[4][2] = {{x, u}, {u, y}, {y, w}, {w, x}};
-        for (int q = 0; q < 4; q++)
-            if (push_pair(&e->flipq, &e->nflipq, &e->fcap, quad[q][0], quad[q][1]))
-                return e->h->fail(e->st, NOF_ENOMEM, "out of memory flipping edges");
-    }
-    return 0;
-}
-
-/* After a kinked split the flips may have carried a label across the new pieces: every
- * triangle around v takes the label of its side of the constraint a-v-b. */
-static void fix_labels(bmcdt_engine *e, nof_idx v, nof_idx a, nof_idx b, int32_t left,
-                       int32_t right)
-{
-    const nof_dt2_api *k = e->k;
-    nof_idx h = k->find_edge(e->dt, v, b);
-    if (h < 0 || left == right)
-        return;
-    nof_idx t0 = h / 3, t = t0;
-    int side_left = 1;
-    nof_idx guard = 0;
-    do {
-        int i = index_in(e, t, v);
-        if (i < 0 || ++guard > 100000)
-            return;
-        if (k->tri_vertex(e->dt, t, (i + 1) % 3) == a)
-            side_left = 0; /* from edge v->a on, counter-clockwise, the right side */
-        int32_t want = side_left ? left : right;
-        if (!k->is_infinite(e->dt, t) && k->tri_label(e->dt, t) != want)
-            k->flood_label(e->dt, t, want);
-        t = star_next(e, t, i);
-    } while (t != t0);
-}
-
 /* ---- splitting ---- */
 
 /* Bookkeeping of a new vertex v on the locked edge of `tag`. */
@@ -334,53 +284,60 @@ static int note_split(bmcdt_engine *e, nof_idx v, int32_t tag, int kinked)
     return queue_star(e, v);
 }
 
-/* Inserts x as the new vertex splitting locked edge a-b (h = find_edge(a, b)).
- * *placed = 0 when x cannot split it (duplicate, or it does not lie at the edge). */
-static int place_on_edge(bmcdt_engine *e, nof_idx h, nof_idx a, nof_idx b, const double *x,
-                         int *placed)
+/* 1 when x splits a-b into counter-clockwise triangles on the side of apex c (the
+ * kernel's condition for insert_on_edge; an infinite apex accepts anything). */
+static int splits_side(const bmcdt_engine *e, nof_idx c, nof_idx a, nof_idx b, const double *x)
+{
+    if (c < 0)
+        return 1;
+    const double *pc = xy_of(e, c);
+    return e->h->pred->orient2d(pc, xy_of(e, a), x) > 0 && e->h->pred->orient2d(pc, x, xy_of(e, b)) > 0;
+}
+
+/* Inserts x as the new vertex splitting locked edge a-b, topologically (the kernel's
+ * insert_on_edge: a point rounded off the line still splits the edge, both pieces keep
+ * the constraint).  When an apex is almost on the line of a-b (a sliver next to an
+ * earlier kink) the rounded x can fall on its wrong side, and on the hull it must not
+ * stick out: x is then pushed a few ulps away from that side.  *placed = 0 when no such x splits the edge. */
+static int place_on_edge(bmcdt_engine *e, nof_idx a, nof_idx b, const double *x0, int *placed)
 {
     const nof_dt2_api *k = e->k;
     *placed = 0;
+    nof_idx h = k->find_edge(e->dt, a, b);
     int32_t tag, fwd;
-    k->edge_locked(e->dt, h, &tag, &fwd);
-    const nof_idx ca = fwd ? a : b, cb = fwd ? b : a; /* the constraint's direction */
-    int32_t where;
-    nof_idx loc = k->locate(e->dt, x, h / 3, &where);
-    if (loc < 0)
-        return kernel_fail(e, (int)loc, "locating a split point");
-    nof_idx lt = loc / 3;
-    int exact = 0;
-    if (where == NOF_DT2_ON_EDGE) {
-        nof_idx u = k->tri_vertex(e->dt, lt, (int)(loc % 3 + 1) % 3),
-                w = k->tri_vertex(e->dt, lt, (int)(loc % 3 + 2) % 3);
-        if (!((u == a && w == b) || (u == b && w == a)))
-            return 0;
-        exact = 1;
-    } else if (where != NOF_DT2_IN_TRIANGLE || index_in(e, lt, a) < 0 || index_in(e, lt, b) < 0) {
+    if (h < 0 || !k->edge_locked(e->dt, h, &tag, &fwd))
         return 0;
+    nof_idx h2 = k->neighbor(e->dt, h);
+    const nof_idx c = k->tri_vertex(e->dt, h / 3, (int)(h % 3)), d = k->tri_vertex(e->dt, h2 / 3, (int)(h2 % 3));
+    const double *pa = xy_of(e, a), *pb = xy_of(e, b);
+    /* the left normal of a->b: towards c */
+    const double nx = -(pb[1] - pa[1]), ny = pb[0] - pa[0], nn = fmax(fabs(nx), fabs(ny));
+    double x[2] = {x0[0], x0[1]};
+    for (int nudge = 0; nudge <= 8; nudge++) {
+        /* on the convex hull x must not leave it: the later pieces of the same straight
+         * hull line would see it as an almost collinear apex outside */
+        const double side = c < 0 || d < 0 ? e->h->pred->orient2d(pa, pb, x) : 0;
+        const int ok_c = splits_side(e, c, a, b, x) && !(c < 0 && side > 0),
+                  ok_d = splits_side(e, d, b, a, x) && !(d < 0 && side < 0);
+        if (ok_c && ok_d)
+            break;
+        if ((!ok_c && !ok_d) || nudge == 8)
+            return 0;
+        const double sgn = ok_c ? 1 : -1; /* away from the failing apex */
+        if (fabs(nx) >= 0.25 * nn)
+            x[0] = nextafter(x[0], sgn * nx > 0 ? HUGE_VAL : -HUGE_VAL);
+        if (fabs(ny) >= 0.25 * nn)
+            x[1] = nextafter(x[1], sgn * ny > 0 ? HUGE_VAL : -HUGE_VAL);
     }
-    int32_t left = k->tri_label(e->dt, h / 3), right = k->tri_label(e->dt, k->neighbor(e->dt, h) / 3);
     nof_dt2_insert_info info;
-    int rc = k->insert(e->dt, x, lt, &info);
+    int rc = k->insert_on_edge(e->dt, a, b, x, &info);
+    if (rc == NOF_EGEOM)
+        return 0;
     if (rc)
         return kernel_fail(e, rc, "inserting a split point");
-    nof_idx v = info.vertex;
-    if (info.where == NOF_DT2_ON_VERTEX)
-        return 0;
-    if (!exact) {
-        /* x is next to a-b: the pieces a-x, x-b are edges of its triangle (a, b, x) */
-        if ((rc = k->unlock_edge(e->dt, a, b)) || (rc = k->lock_edge(e->dt, ca, v, tag)) ||
-            (rc = k->lock_edge(e->dt, v, cb, tag)))
-            return kernel_fail(e, rc, "locking the pieces of a split edge");
-        if (push_pair(&e->flipq, &e->nflipq, &e->fcap, a, b))
-            return e->h->fail(e->st, NOF_ENOMEM, "out of memory flipping edges");
-        if ((rc = legalize(e)))
-            return rc;
-        if (e->labelled)
-            fix_labels(e, v, ca, cb, fwd ? left : right, fwd ? right : left);
-    }
     *placed = 1;
-    return note_split(e, v, tag, !exact);
+    const int kinked = e->h->pred->orient2d(pa, pb, x) != 0;
+    return note_split(e, info.vertex, tag, kinked);
 }
 
 /* The point of a-b to split at: the projection of `toward` (NULL: midpoint), the midpoint
@@ -428,12 +385,10 @@ static int split_locked(bmcdt_engine *e, nof_idx a, nof_idx b, const double *tow
                           "added); raise max_points", (int)e->max_points, (int)e->counts.points);
     double x[2], t;
     split_point(e, a, b, toward, x, &t);
-    int rc = place_on_edge(e, h, a, b, x, split);
+    int rc = place_on_edge(e, a, b, x, split);
     if (rc == 0 && !*split && toward) { /* the projection failed: the midpoint */
         split_point(e, a, b, NULL, x, &t);
-        h = e->k->find_edge(e->dt, a, b);
-        if (h >= 0)
-            rc = place_on_edge(e, h, a, b, x, split);
+        rc = place_on_edge(e, a, b, x, split);
     }
     return rc;
 }

@@ -18,8 +18,8 @@
  * (both pieces keep the entity as their tag).
  *
  * Every decision (Delaunay, encroachment, visibility, which side) is an exact predicate;
- * only the coordinates of new points are rounded.  A point rounded off its segment makes a
- * one-ulp kink: the two pieces are locked, the old edge is unlocked and flipped away.
+ * only the coordinates of new points are rounded.  A point rounded off its segment still
+ * splits it topologically (the kernel's insert_on_edge): a one-ulp kink.
  *
  * Vertex ids: the kernel's ids equal the mesh's point ids (import), new points get the
  * following ids; bmcdt_engine_export appends them to the mesh in that order.
@@ -64,8 +64,6 @@ typedef struct bmcdt_engine {
     /* work lists of vertex pairs */
     nof_idx *queue;         /* locked edges to examine */
     size_t nqueue, qcap;
-    nof_idx *flipq;         /* unlocked edges to legalise */
-    size_t nflipq, fcap;
     nof_idx *given_up;      /* violated locked edges that could not be split */
     size_t ngiven_up, gcap;
 
