@@ -168,6 +168,45 @@ static int start_triangulation(nof_dt2 *dt, nof_idx *order, nof_idx n)
     return 0;
 }
 
+int dt2_add_bounding_box(nof_dt2 *dt)
+{
+    double lo[2] = {0, 0}, hi[2] = {0, 0};
+    int any = 0;
+    for (nof_idx v = 0; v < dt->nv; v++) {
+        if (dt->vtri[v] < 0)
+            continue;
+        for (int k = 0; k < 2; k++) {
+            double c = dt->xy[2 * v + k];
+            if (!any || c < lo[k])
+                lo[k] = c;
+            if (!any || c > hi[k])
+                hi[k] = c;
+        }
+        any = 1;
+    }
+    if (!any || dt->naux > 0)
+        return dt2_fail(dt, NOF_EINVAL, "add_bounding_box: %s", any ? "already has one" : "empty");
+    double s = fmax(hi[0] - lo[0], hi[1] - lo[1]);
+    if (!(s > 0))
+        s = 1;
+    const double corner[4][2] = {{lo[0] - 2 * s, lo[1] - 2 * s}, {hi[0] + 2 * s, lo[1] - 2 * s},
+                                 {hi[0] + 2 * s, hi[1] + 2 * s}, {lo[0] - 2 * s, hi[1] + 2 * s}};
+    for (int k = 0; k < 4; k++) {
+        dt->aux[2 * k] = corner[k][0];
+        dt->aux[2 * k + 1] = corner[k][1];
+        dt->naux = k + 1;
+        int32_t where;
+        nof_idx h = dt2_locate(dt, corner[k], NOF_NONE, &where);
+        if (h < 0)
+            return (int)h;
+        int rc = where == NOF_DT2_ON_VERTEX ? dt2_fail(dt, NOF_EGEOM, "box corner is a vertex")
+                                            : dt2_insert_located(dt, dt2_aux_id(k), h, where, NULL);
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
 /* Vertex v (same coordinates) replaces vertex w in every triangle around w. */
 static void take_over_vertex(nof_dt2 *dt, nof_idx w, nof_idx v)
 {

@@ -17,14 +17,15 @@ int dt2_check(const nof_dt2 *dt, int check_delaunay)
             return dt2_fail(dt, NOF_EALGO, "check: vertex %d links to triangle %d without it",
                             (int)v, (int)t);
     }
+    nin += dt->naux;
     if (dt->nt != 0 && dt->nt != 2 * nin - 2)
         return dt2_fail(dt, NOF_EALGO, "check: %d triangles for %d vertices (Euler wants %d)",
                         (int)dt->nt, (int)nin, (int)(2 * nin - 2));
     for (nof_idx t = 0; t < dt->nt; t++) {
         const nof_idx *v = dt->tv + 3 * (size_t)t;
-        int ninf = (v[0] < 0) + (v[1] < 0) + (v[2] < 0);
+        int ninf = (v[0] == DT2_INF) + (v[1] == DT2_INF) + (v[2] == DT2_INF);
         for (int i = 0; i < 3; i++)
-            if (v[i] < DT2_INF || v[i] >= dt->nv || (v[i] >= 0 && dt->vtri[v[i]] < 0))
+            if (v[i] < dt2_aux_id(dt->naux - 1) || v[i] >= dt->nv || (v[i] >= 0 && dt->vtri[v[i]] < 0))
                 return dt2_fail(dt, NOF_EALGO, "check: triangle %d has bad vertex %d", (int)t,
                                 (int)v[i]);
         if (ninf > 1)
@@ -55,7 +56,7 @@ int dt2_check(const nof_dt2 *dt, int check_delaunay)
         }
         if (ninf == 1) {
             /* hull convexity: the next hull vertex is not beyond this hull edge */
-            int k = v[0] < 0 ? 0 : v[1] < 0 ? 1 : 2;
+            int k = v[0] == DT2_INF ? 0 : v[1] == DT2_INF ? 1 : 2;
             nof_idx u = v[dt2_next(k)], x = v[dt2_prev(k)];
             nof_idx n = dt->tn[3 * t + dt2_next(k)]; /* across x - infinity */
             nof_idx z = dt->tv[n];

@@ -203,7 +203,7 @@ void dt2_init_triangle(nof_dt2 *dt, nof_idx a, nof_idx b, nof_idx c)
 int dt2_conflict(const nof_dt2 *dt, nof_idx t, const double *q)
 {
     const nof_idx *v = dt->tv + 3 * (size_t)t;
-    int k = v[0] < 0 ? 0 : v[1] < 0 ? 1 : v[2] < 0 ? 2 : -1;
+    int k = v[0] == DT2_INF ? 0 : v[1] == DT2_INF ? 1 : v[2] == DT2_INF ? 2 : -1;
     if (k < 0)
         return nof_incircle(dt2_xy(dt, v[0]), dt2_xy(dt, v[1]), dt2_xy(dt, v[2]), q) > 0;
     /* the circumcircle of an infinite triangle degenerates to the open half-plane beyond
@@ -222,16 +222,16 @@ int dt2_edge_illegal(const nof_dt2 *dt, nof_idx h)
     nof_idx t1 = h / 3;
     int i = (int)(h % 3);
     nof_idx d = dt->tv[dt->tn[h]];
-    if (d < 0)
+    if (d == DT2_INF)
         return 0;
     const nof_idx *v = dt->tv + 3 * (size_t)t1;
-    if (v[0] >= 0 && v[1] >= 0 && v[2] >= 0)
+    if (v[0] != DT2_INF && v[1] != DT2_INF && v[2] != DT2_INF)
         return nof_incircle(dt2_xy(dt, v[0]), dt2_xy(dt, v[1]), dt2_xy(dt, v[2]), dt2_xy(dt, d)) > 0;
-    if (v[i] < 0)
+    if (v[i] == DT2_INF)
         return 0; /* a hull edge: the apex beyond it is inside the hull */
     /* an edge to the vertex at infinity: flip only when the hull is not convex there,
      * strictly, so the new finite triangle is never flat */
-    int k = v[0] < 0 ? 0 : v[1] < 0 ? 1 : 2;
+    int k = v[0] == DT2_INF ? 0 : v[1] == DT2_INF ? 1 : 2;
     return nof_orient2d(dt2_xy(dt, v[dt2_next(k)]), dt2_xy(dt, v[dt2_prev(k)]), dt2_xy(dt, d)) > 0;
 }
 
@@ -320,8 +320,9 @@ static void split_triangle(nof_dt2 *dt, nof_idx t, nof_idx p)
     dt->hf[3 * t1 + 1] = dt->hf[3 * t2 + 0] = dt->hf[3 * t2 + 1] = 0;
     if (dt->etag)
         dt->etag[3 * t1 + 1] = dt->etag[3 * t2 + 0] = dt->etag[3 * t2 + 1] = -1;
-    dt->vtri[p] = t0;
+    set_vtri(dt, p, t0);
     set_vtri(dt, c, t1);
+    dt->last = t0;
     dt->stack[0] = 3 * t0 + 2;
     dt->stack[1] = 3 * t1 + 2;
     dt->stack[2] = 3 * t2 + 2;
@@ -366,9 +367,10 @@ static void split_edge(nof_dt2 *dt, nof_idx h, nof_idx p, nof_dt2_insert_info *i
     if (dt->etag)
         dt->etag[3 * t3 + 2] = dt->etag[3 * t4 + 2] = dt->etag[3 * t4 + 0] = dt->etag[3 * t2 + 0] =
             f1 ? g : -1;
-    dt->vtri[p] = t1;
+    set_vtri(dt, p, t1);
     set_vtri(dt, v1, t1);
     set_vtri(dt, v2, t3);
+    dt->last = t1;
     dt->stack[0] = 3 * t1 + 2;
     dt->stack[1] = 3 * t3 + 1;
     dt->stack[2] = 3 * t2 + 2;
@@ -414,7 +416,8 @@ int dt2_insert_located(nof_dt2 *dt, nof_idx v, nof_idx h, int32_t where, nof_dt2
     }
     if (info)
         info->nflips = nf;
-    dt->last = dt->vtri[v];
+    if (v >= 0)
+        dt->last = dt->vtri[v];
     return 0;
 }
 
@@ -455,8 +458,8 @@ static nof_idx locate_scan(const nof_dt2 *dt, const double *p, int32_t *where)
     nof_idx best_out = NOF_NONE;
     for (nof_idx t = 0; t < dt->nt; t++) {
         const nof_idx *v = dt->tv + 3 * (size_t)t;
-        if (dt2_tri_is_infinite(dt, t)) {
-            int k = v[0] < 0 ? 0 : v[1] < 0 ? 1 : 2;
+        if (dt2_tri_has_inf(dt, t)) {
+            int k = v[0] == DT2_INF ? 0 : v[1] == DT2_INF ? 1 : 2;
             if (best_out == NOF_NONE &&
                 nof_orient2d(dt2_xy(dt, v[dt2_next(k)]), dt2_xy(dt, v[dt2_prev(k)]), p) > 0)
                 best_out = 3 * t + k;
@@ -497,9 +500,9 @@ nof_idx dt2_locate(const nof_dt2 *dt, const double *p, nof_idx hint, int32_t *wh
     if (dt->nt == 0)
         return dt2_fail(dt, NOF_EINVAL, "locate: the triangulation is empty");
     nof_idx t = hint >= 0 && hint < dt->nt ? hint : dt->last >= 0 && dt->last < dt->nt ? dt->last : 0;
-    if (dt2_tri_is_infinite(dt, t)) {
+    if (dt2_tri_has_inf(dt, t)) {
         const nof_idx *v = dt->tv + 3 * (size_t)t;
-        int k = v[0] < 0 ? 0 : v[1] < 0 ? 1 : 2;
+        int k = v[0] == DT2_INF ? 0 : v[1] == DT2_INF ? 1 : 2;
         t = dt->tn[3 * t + k] / 3;
     }
     int from = -1;
@@ -508,8 +511,8 @@ nof_idx dt2_locate(const nof_dt2 *dt, const double *p, nof_idx hint, int32_t *wh
         if (++steps > limit)
             return locate_scan(dt, p, where);
         const nof_idx *v = dt->tv + 3 * (size_t)t;
-        if (v[0] < 0 || v[1] < 0 || v[2] < 0) {
-            int k = v[0] < 0 ? 0 : v[1] < 0 ? 1 : 2;
+        if (v[0] == DT2_INF || v[1] == DT2_INF || v[2] == DT2_INF) {
+            int k = v[0] == DT2_INF ? 0 : v[1] == DT2_INF ? 1 : 2;
             const double *u = dt2_xy(dt, v[dt2_next(k)]), *x = dt2_xy(dt, v[dt2_prev(k)]);
             double o = nof_orient2d(u, x, p);
             if (o > 0) {
@@ -627,9 +630,9 @@ int dt2_insert_on_edge(nof_dt2 *dt, nof_idx a, nof_idx b, const double *xy,
     const double *pa = dt2_xy(dt, a), *pb = dt2_xy(dt, b);
     nof_idx c = dt->tv[h], d = dt->tv[dt->tn[h]];
     int ok = 1;
-    if (c >= 0)
+    if (c != DT2_INF)
         ok = nof_orient2d(dt2_xy(dt, c), pa, xy) > 0 && nof_orient2d(dt2_xy(dt, c), xy, pb) > 0;
-    if (ok && d >= 0)
+    if (ok && d != DT2_INF)
         ok = nof_orient2d(dt2_xy(dt, d), pb, xy) > 0 && nof_orient2d(dt2_xy(dt, d), xy, pa) > 0;
     if (!ok)
         return dt2_fail(dt, NOF_EGEOM, "insert_on_edge: (%.17g, %.17g) does not split edge %d-%d",
@@ -659,7 +662,7 @@ int dt2_flip(nof_dt2 *dt, nof_idx h)
     int i = (int)(h % 3);
     const nof_idx *v = dt->tv + 3 * (size_t)(h / 3);
     nof_idx c1 = v[i], v1 = v[dt2_next(i)], v2 = v[dt2_prev(i)], d = dt->tv[h2];
-    if (c1 < 0 || v1 < 0 || v2 < 0 || d < 0)
+    if (c1 == DT2_INF || v1 == DT2_INF || v2 == DT2_INF || d == DT2_INF)
         return dt2_fail(dt, NOF_EINVAL, "flip: edge %d is on the convex hull", (int)h);
     const double *pc = dt2_xy(dt, c1), *p1 = dt2_xy(dt, v1), *p2 = dt2_xy(dt, v2), *pd = dt2_xy(dt, d);
     if (!(nof_orient2d(pc, p1, pd) > 0 && nof_orient2d(pd, p2, pc) > 0))
@@ -770,7 +773,7 @@ const double *dt2_vertex_xy(const nof_dt2 *dt, nof_idx v)
 
 nof_idx dt2_tri_vertex(const nof_dt2 *dt, nof_idx t, int i) { return dt->tv[3 * (size_t)t + i]; }
 nof_idx dt2_neighbor(const nof_dt2 *dt, nof_idx h) { return dt->tn[h]; }
-int dt2_is_infinite(const nof_dt2 *dt, nof_idx t) { return dt2_tri_is_infinite(dt, t); }
+int dt2_is_infinite(const nof_dt2 *dt, nof_idx t) { return dt2_tri_is_outside(dt, t); }
 
 nof_idx dt2_vertex_triangle(const nof_dt2 *dt, nof_idx v)
 {

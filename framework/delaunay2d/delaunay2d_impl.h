@@ -15,6 +15,10 @@
 #include "delaunay2d/delaunay2d.h"
 
 #define DT2_INF NOF_NONE
+/* The auxiliary bounding-box corners import_mesh adds have ids -2 .. -5: real points for
+ * every geometric test, but not vertices of the caller's point set. */
+#define DT2_MAX_AUX 4
+static inline nof_idx dt2_aux_id(int k) { return -2 - k; }
 #define HF_LOCKED 0x1u
 #define HF_FORWARD 0x2u
 
@@ -28,6 +32,9 @@ struct nof_dt2 {
     uint8_t *hf;      /* 3 * tcap */
     int32_t *etag;    /* 3 * tcap once an edge was locked, else NULL */
     int32_t *tlabel;  /* tcap once labelled, else NULL (all 0) */
+
+    double aux[2 * DT2_MAX_AUX]; /* coordinates of the bounding-box corners */
+    int naux;
 
     nof_idx last;     /* triangle where the next walk starts */
     uint32_t rng;     /* walk randomisation: fixed seed, so runs are reproducible */
@@ -47,9 +54,20 @@ struct nof_dt2 {
 static inline int dt2_next(int i) { return i == 2 ? 0 : i + 1; }
 static inline int dt2_prev(int i) { return i == 0 ? 2 : i - 1; }
 
-static inline const double *dt2_xy(const nof_dt2 *dt, nof_idx v) { return dt->xy + 2 * (size_t)v; }
+static inline const double *dt2_xy(const nof_dt2 *dt, nof_idx v)
+{
+    return v >= 0 ? dt->xy + 2 * (size_t)v : dt->aux + 2 * (size_t)(-2 - v);
+}
 
-static inline int dt2_tri_is_infinite(const nof_dt2 *dt, nof_idx t)
+/* has the vertex at infinity (the geometric meaning) */
+static inline int dt2_tri_has_inf(const nof_dt2 *dt, nof_idx t)
+{
+    const nof_idx *v = dt->tv + 3 * (size_t)t;
+    return v[0] == DT2_INF || v[1] == DT2_INF || v[2] == DT2_INF;
+}
+
+/* has the vertex at infinity or a box corner: never part of the caller's triangulation */
+static inline int dt2_tri_is_outside(const nof_dt2 *dt, nof_idx t)
 {
     const nof_idx *v = dt->tv + 3 * (size_t)t;
     return v[0] < 0 || v[1] < 0 || v[2] < 0;
@@ -76,6 +94,9 @@ int dt2_edge_illegal(const nof_dt2 *dt, nof_idx h);
 /* Point q strictly inside circumcircle (or beyond the hull edge) of triangle t. */
 int dt2_conflict(const nof_dt2 *dt, nof_idx t, const double *q);
 int dt2_set_lock(nof_dt2 *dt, nof_idx h, int32_t tag);
+/* Adds the four corners of a box around the vertices, far enough that the triangles
+ * between the point set and the box are never flat slivers along the hull. */
+int dt2_add_bounding_box(nof_dt2 *dt);
 /* A fresh stamp for dt->mark (grown to tcap); 0 on allocation failure. */
 uint32_t dt2_new_stamp(nof_dt2 *dt);
 

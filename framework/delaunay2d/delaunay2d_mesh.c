@@ -72,7 +72,7 @@ int dt2_label_regions(nof_dt2 *dt, int remove_exterior, const double *seed_xy,
         return dt2_fail(dt, NOF_ENOMEM, "label_regions: out of memory");
     dt->nstack = 0;
     for (nof_idx t = 0; t < dt->nt; t++)
-        if (dt2_tri_is_infinite(dt, t)) {
+        if (dt2_tri_is_outside(dt, t)) {
             dt->mark[t] = stamp;
             dt->tlabel[t] = NOF_NONE;
             if (remove_exterior && dt2_stack_push(dt, t))
@@ -120,6 +120,8 @@ int dt2_import_mesh(const nof_mesh *m, uint32_t flags, nof_dt2 **out, char *msg,
         return NOF_ENOMEM;
     }
     int rc = dt2_insert_points(dt, m->xyz, m->np, vof);
+    if (rc == 0 && m->nb > 0) /* so that the exterior holds no flat slivers along the hull */
+        rc = dt2_add_bounding_box(dt);
     for (nof_idx j = 0; j < m->nb && rc == 0; j++) {
         if ((flags & NOF_DT2_IMPORT_LOCKED_ONLY) && !(m->bflags[j] & NOF_BF_LOCKED))
             continue;
@@ -168,7 +170,7 @@ static nof_idx count_below(const nof_idx *sorted, nof_idx n, nof_idx x)
 
 static int exported(const nof_dt2 *dt, nof_idx t)
 {
-    return !dt2_tri_is_infinite(dt, t) && (!dt->tlabel || dt->tlabel[t] != NOF_NONE);
+    return !dt2_tri_is_outside(dt, t) && (!dt->tlabel || dt->tlabel[t] != NOF_NONE);
 }
 
 /* One exported sub-segment and its sort key: the parent entity, then the position along

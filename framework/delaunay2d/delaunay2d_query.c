@@ -123,7 +123,7 @@ nof_idx dt2_locked_violations(const nof_dt2 *dt, nof_dt2_violation *out, nof_idx
             continue;
         nof_idx c = dt->tv[h], d = dt->tv[dt->tn[h]];
         uint32_t kind = 0;
-        if (dt2_edge_illegal(dt, h))
+        if (c >= 0 && d >= 0 && dt2_edge_illegal(dt, h))
             kind |= NOF_DT2_V_NOT_DELAUNAY;
         if (c >= 0 && nof_in_diametral(2, dt2_xy(dt, a), dt2_xy(dt, b), dt2_xy(dt, c)) > 0)
             kind |= NOF_DT2_V_LEFT_INTRUDES;
@@ -190,10 +190,10 @@ nof_idx dt2_diametral_intruders(const nof_dt2 *dt, nof_idx a, nof_idx b, nof_idx
         const nof_idx *v = dt->tv + 3 * (size_t)t;
         for (int e = 0; e < 3; e++) {
             nof_idx x = v[dt2_next(e)], y = v[dt2_prev(e)];
-            if (x < 0 || y < 0)
+            if (x == DT2_INF || y == DT2_INF)
                 continue;
             nof_idx nt = dt->tn[3 * t + e] / 3;
-            if (w->mark[nt] == stamp || dt2_tri_is_infinite(dt, nt) ||
+            if (w->mark[nt] == stamp || dt2_tri_has_inf(dt, nt) ||
                 !segment_near(dt2_xy(dt, x), dt2_xy(dt, y), c, r))
                 continue;
             w->mark[nt] = stamp;

@@ -75,7 +75,7 @@ static int quad_convex(const nof_dt2 *dt, nof_idx h)
     int i = (int)(h % 3);
     const nof_idx *v = dt->tv + 3 * (size_t)(h / 3);
     nof_idx c = v[i], v1 = v[dt2_next(i)], v2 = v[dt2_prev(i)], d = dt->tv[dt->tn[h]];
-    if (c < 0 || v1 < 0 || v2 < 0 || d < 0)
+    if (c == DT2_INF || v1 == DT2_INF || v2 == DT2_INF || d == DT2_INF)
         return 0;
     return nof_orient2d(dt2_xy(dt, c), dt2_xy(dt, v1), dt2_xy(dt, d)) > 0 &&
            nof_orient2d(dt2_xy(dt, d), dt2_xy(dt, v2), dt2_xy(dt, c)) > 0;
@@ -163,7 +163,7 @@ static int leave_vertex(nof_dt2 *dt, nof_idx cur, nof_idx b, nof_idx *next, nof_
         const nof_idx *v = dt->tv + 3 * (size_t)t;
         int k = v[0] == cur ? 0 : v[1] == cur ? 1 : 2;
         nof_idx x = v[dt2_next(k)], y = v[dt2_prev(k)];
-        if (x >= 0) {
+        if (x != DT2_INF) {
             double ox = nof_orient2d(pc, dt2_xy(dt, x), pb);
             if (x == b || (ox == 0 && same_direction(pc, pb, dt2_xy(dt, x)))) {
                 /* x on the ray from cur towards b, and no farther than b, since b is a
@@ -172,7 +172,7 @@ static int leave_vertex(nof_dt2 *dt, nof_idx cur, nof_idx b, nof_idx *next, nof_
                 *h_edge = 3 * t + dt2_prev(k);
                 return 0;
             }
-            if (y >= 0 && ox > 0 && nof_orient2d(pc, dt2_xy(dt, y), pb) < 0) {
+            if (y != DT2_INF && ox > 0 && nof_orient2d(pc, dt2_xy(dt, y), pb) < 0) {
                 *next = NOF_NONE;
                 *h_edge = 3 * t + k;
                 return 0;
@@ -225,7 +225,7 @@ int dt2_insert_segment(nof_dt2 *dt, nof_idx a, nof_idx b, int32_t tag)
             nof_idx h2 = dt->tn[h];
             int j = (int)(h2 % 3);
             nof_idx z = dt->tv[h2];
-            if (z < 0) {
+            if (z == DT2_INF) {
                 rc = dt2_fail(dt, NOF_EALGO, "segment %d-%d leaves the convex hull", (int)a, (int)b);
                 break;
             }

@@ -6,6 +6,13 @@
  * the infinite vertex is "infinite": its one finite edge is a convex-hull edge.  Infinite
  * triangles are never exported to a mesh.
  *
+ * import_mesh also adds four AUXILIARY vertices, the corners of a box around the geometry
+ * (ids -2 .. -5): the region between the geometry and the box is then triangulated by
+ * Delaunay flips, so it never holds the flat slivers that rounded points along a slanted
+ * hull edge would otherwise leave, and every boundary edge can be split.  Triangles with
+ * the infinite vertex or a box corner are "outside": is_infinite() is true for them,
+ * tri_vertex() returns a negative id, vertex_xy() NULL, and they are never exported.
+ *
  * HANDLES.  Triangles are indices t in [0, ntriangles).  Triangle slots are never freed
  * (insertions only add triangles, flips reuse them), so t stays a valid slot for the
  * lifetime of the triangulation, but its vertices change with flips and insertions.
@@ -179,9 +186,9 @@ typedef struct nof_dt2_api {
     nof_idx (*nvertices)(const nof_dt2 *dt);
     nof_idx (*ntriangles)(const nof_dt2 *dt); /* slots, infinite triangles included */
     const double *(*vertex_xy)(const nof_dt2 *dt, nof_idx v); /* borrowed; NULL for NOF_NONE */
-    nof_idx (*tri_vertex)(const nof_dt2 *dt, nof_idx t, int i); /* NOF_NONE = infinite */
+    nof_idx (*tri_vertex)(const nof_dt2 *dt, nof_idx t, int i); /* < 0: infinite / box corner */
     nof_idx (*neighbor)(const nof_dt2 *dt, nof_idx h);          /* half-edge 3t'+i' */
-    int (*is_infinite)(const nof_dt2 *dt, nof_idx t);
+    int (*is_infinite)(const nof_dt2 *dt, nof_idx t); /* outside: infinite vertex or box corner */
     /* A triangle having v as its vertex (NOF_NONE for a duplicate or unknown id). */
     nof_idx (*vertex_triangle)(const nof_dt2 *dt, nof_idx v);
     /* The half-edge running from a to b (its triangle on the left of a->b), or NOF_NONE. */

@@ -9,7 +9,7 @@
 #define UNSET_LABEL INT32_MIN
 
 /* Floods the region recorded on each side of every constraint into the areas that no
- * region point reached. */
+ * region point reached: real regions first, then NOF_NONE sides (holes, exterior). */
 static int label_from_sides(const nof_host *h, nof_stage *st, const nof_mesh *m, nof_dt2 *dt)
 {
     const nof_dt2_api *k = h->dt2;
@@ -22,18 +22,19 @@ static int label_from_sides(const nof_host *h, nof_stage *st, const nof_mesh *m,
         return h->fail(st, NOF_ENOMEM, "out of memory labelling regions");
     }
     k->locked_edges(dt, ab, tag, n);
-    for (nof_idx e = 0; e < n; e++) {
-        if (tag[e] < 0 || tag[e] >= m->nb)
-            continue;
-        nof_idx he = k->find_edge(dt, ab[2 * e], ab[2 * e + 1]);
-        nof_idx side[2] = {he / 3, k->neighbor(dt, he) / 3};
-        for (int s = 0; s < 2; s++) {
-            int32_t want = m->bregion[2 * tag[e] + s];
-            if (want != NOF_NONE && !k->is_infinite(dt, side[s]) &&
-                k->tri_label(dt, side[s]) == UNSET_LABEL)
-                k->flood_label(dt, side[s], want);
+    for (int holes = 0; holes < 2; holes++)
+        for (nof_idx e = 0; e < n; e++) {
+            if (tag[e] < 0 || tag[e] >= m->nb)
+                continue;
+            nof_idx he = k->find_edge(dt, ab[2 * e], ab[2 * e + 1]);
+            nof_idx side[2] = {he / 3, k->neighbor(dt, he) / 3};
+            for (int s = 0; s < 2; s++) {
+                int32_t want = m->bregion[2 * tag[e] + s];
+                if ((want == NOF_NONE) == holes && !k->is_infinite(dt, side[s]) &&
+                    k->tri_label(dt, side[s]) == UNSET_LABEL)
+                    k->flood_label(dt, side[s], want);
+            }
         }
-    }
     free(ab);
     free(tag);
     return 0;
@@ -67,31 +68,22 @@ int cdt2d_build(const nof_host *h, nof_stage *st, const nof_mesh *m, nof_dt2 **o
     nof_idx unused = 0;
     rc = k->label_regions(dt, m->nb > 0, m->seed_xyz, m->seed_region, m->nseeds, UNSET_LABEL,
                           &unused);
-    if (rc == 0)
-        rc = label_from_sides(h, st, m, dt);
-    else
-        rc = h->fail(st, rc, "%s", k->error(dt));
-    if (unused > 0 && rc == 0)
-        h->log(st, NOF_LOG_WARN, "%d region point(s) lie outside the geometry or in an area "
-               "labelled before", (int)unused);
-    /* what is still unlabelled: one region for a PSLG without region information */
     int any_region_info = m->nseeds > 0;
     for (nof_idx j = 0; j < m->nb && !any_region_info; j++)
         any_region_info = m->bregion[2 * j] != NOF_NONE || m->bregion[2 * j + 1] != NOF_NONE;
+    if (rc)
+        rc = h->fail(st, rc, "%s", k->error(dt));
+    else if (any_region_info)
+        rc = label_from_sides(h, st, m, dt);
+    if (unused > 0 && rc == 0)
+        h->log(st, NOF_LOG_WARN, "%d region point(s) lie outside the geometry or in an area "
+               "labelled before", (int)unused);
+    /* a PSLG without any region information is one region; with it, every area touches
+     * a constraint whose side says what it is, so nothing is left unlabelled */
     nof_idx nt = k->ntriangles(dt);
-    for (nof_idx t = 0; t < nt && rc == 0; t++) {
-        if (k->is_infinite(dt, t) || k->tri_label(dt, t) != UNSET_LABEL)
-            continue;
-        if (!any_region_info) {
+    for (nof_idx t = 0; t < nt && rc == 0 && !any_region_info; t++)
+        if (!k->is_infinite(dt, t) && k->tri_label(dt, t) == UNSET_LABEL)
             k->flood_label(dt, t, single);
-            continue;
-        }
-        const double *a = k->vertex_xy(dt, k->tri_vertex(dt, t, 0));
-        const double *b = k->vertex_xy(dt, k->tri_vertex(dt, t, 1));
-        const double *c = k->vertex_xy(dt, k->tri_vertex(dt, t, 2));
-        rc = h->fail(st, NOF_EGEOM, "the area enclosed by segments around (%g, %g) has no region",
-                     (a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3);
-    }
     if (rc) {
         k->destroy(dt);
         return rc;

@@ -152,7 +152,7 @@ static int split_edge(conform *c, nof_idx a, nof_idx b, nof_idx p)
     if (rc == NOF_ENOMEM)
         return -1;
     if (rc) {
-        note_unresolved(c, a, b, "too short to split in floating point");
+        note_unresolved(c, a, b, c->k->error(c->dt));
         return 0;
     }
     c->added++;
