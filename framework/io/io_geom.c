@@ -21,10 +21,44 @@ static int in_closed_triangle(const double *a, const double *b, const double *c,
 }
 
 /* An ear of a simple polygon is a strictly convex vertex whose closed triangle with its
- * neighbours holds no other remaining vertex; then the chord between the neighbours is a
- * proper diagonal.  Every simple polygon with n >= 4 vertices has two ears even with
- * collinear (flat) vertices (the leaves of the dual tree of any triangulation), so the
- * loop below always finishes on valid input and detects invalid input. */
+ * neighbours holds no other vertex; then the chord between the neighbours is a proper
+ * diagonal.  Every simple polygon with n >= 4 vertices has two ears even with collinear
+ * (flat) vertices (the leaves of the dual tree of any triangulation), so the loop below
+ * always finishes on valid input and detects invalid input.
+ *
+ * Only reflex and flat vertices need testing: if the triangle holds a vertex, the one
+ * farthest from the chord has both its edges on the chord's side, with the polygon's
+ * interior beyond, so it is reflex or flat.  Clipping v changes the ear status of its two
+ * neighbours only (any other triangle still holds that reflex vertex), and convex
+ * vertices never become reflex: O(n r) predicates for r reflex vertices. */
+typedef struct earcut {
+    const double *pts;
+    int *next, *prev, *reflex, nreflex, s;
+    char *convex, *alive;
+} earcut;
+
+static int ec_convex(const earcut *e, int v)
+{
+    return e->s * sgn(nof_orient2d(e->pts + 2 * e->prev[v], e->pts + 2 * v,
+                                   e->pts + 2 * e->next[v])) > 0;
+}
+
+static int ec_is_ear(const earcut *e, int v)
+{
+    if (!e->convex[v])
+        return 0;
+    int u = e->prev[v], w = e->next[v];
+    const double *pu = e->pts + 2 * u, *pv = e->pts + 2 * v, *pw = e->pts + 2 * w;
+    for (int k = 0; k < e->nreflex; k++) {
+        int x = e->reflex[k];
+        if (!e->alive[x] || e->convex[x] || x == u || x == w)
+            continue;
+        if (in_closed_triangle(pu, pv, pw, e->pts + 2 * x, e->s))
+            return 0;
+    }
+    return 1;
+}
+
 int io_earcut(const double *pts, int nv, int *tri)
 {
     if (nv < 3)
@@ -36,52 +70,68 @@ int io_earcut(const double *pts, int nv, int *tri)
         if (pts[2 * i] < pts[2 * lo] ||
             (pts[2 * i] == pts[2 * lo] && pts[2 * i + 1] < pts[2 * lo + 1]))
             lo = i;
-    int s = sgn(nof_orient2d(pts + 2 * ((lo + nv - 1) % nv), pts + 2 * lo,
-                             pts + 2 * ((lo + 1) % nv)));
-    if (s == 0)
+    earcut e = {pts, NULL, NULL, NULL, 0, 0, NULL, NULL};
+    e.s = sgn(nof_orient2d(pts + 2 * ((lo + nv - 1) % nv), pts + 2 * lo,
+                           pts + 2 * ((lo + 1) % nv)));
+    if (e.s == 0)
         return NOF_EGEOM;
-    int *next = malloc(sizeof(int) * (size_t)nv * 2);
-    if (!next)
+    e.next = malloc(sizeof(int) * (size_t)nv * 3);
+    e.convex = malloc((size_t)nv * 3);
+    if (!e.next || !e.convex) {
+        free(e.next);
+        free(e.convex);
         return NOF_ENOMEM;
-    int *prev = next + nv;
-    for (int i = 0; i < nv; i++) {
-        next[i] = (i + 1) % nv;
-        prev[i] = (i + nv - 1) % nv;
     }
-    int left = nv, ntri = 0, v = 0, tried = 0, rc = 0;
+    e.prev = e.next + nv;
+    e.reflex = e.prev + nv;
+    e.alive = e.convex + nv;
+    char *ear = e.alive + nv;
+    for (int i = 0; i < nv; i++) {
+        e.next[i] = (i + 1) % nv;
+        e.prev[i] = (i + nv - 1) % nv;
+        e.alive[i] = 1;
+    }
+    for (int i = 0; i < nv; i++) {
+        e.convex[i] = (char)ec_convex(&e, i);
+        if (!e.convex[i])
+            e.reflex[e.nreflex++] = i;
+    }
+    for (int i = 0; i < nv; i++)
+        ear[i] = (char)ec_is_ear(&e, i);
+    int left = nv, ntri = 0, v = 0, rc = 0;
     while (left > 3) {
-        int u = prev[v], w = next[v];
-        const double *pu = pts + 2 * u, *pv = pts + 2 * v, *pw = pts + 2 * w;
-        int ear = s * sgn(nof_orient2d(pu, pv, pw)) > 0;
-        for (int x = next[w]; ear && x != u; x = next[x])
-            if (in_closed_triangle(pu, pv, pw, pts + 2 * x, s))
-                ear = 0;
-        if (ear) {
-            tri[3 * ntri] = u;
-            tri[3 * ntri + 1] = v;
-            tri[3 * ntri + 2] = w;
-            ntri++;
-            next[u] = w;
-            prev[w] = u;
-            left--;
-            tried = 0;
-            v = u;
-        } else if (++tried > left) {
-            rc = NOF_EGEOM; /* a full round without an ear: not a simple polygon */
+        int steps = 0;
+        while (!ear[v] && steps++ < left)
+            v = e.next[v];
+        if (!ear[v]) {
+            rc = NOF_EGEOM; /* no ear: not a simple polygon */
             break;
-        } else {
-            v = w;
         }
+        int u = e.prev[v], w = e.next[v];
+        tri[3 * ntri] = u;
+        tri[3 * ntri + 1] = v;
+        tri[3 * ntri + 2] = w;
+        ntri++;
+        e.next[u] = w;
+        e.prev[w] = u;
+        e.alive[v] = 0;
+        left--;
+        e.convex[u] = (char)ec_convex(&e, u);
+        e.convex[w] = (char)ec_convex(&e, w);
+        ear[u] = (char)ec_is_ear(&e, u);
+        ear[w] = (char)ec_is_ear(&e, w);
+        v = w;
     }
     if (rc == 0) {
-        int u = prev[v], w = next[v];
-        if (s * sgn(nof_orient2d(pts + 2 * u, pts + 2 * v, pts + 2 * w)) <= 0)
+        int u = e.prev[v], w = e.next[v];
+        if (e.s * sgn(nof_orient2d(pts + 2 * u, pts + 2 * v, pts + 2 * w)) <= 0)
             rc = NOF_EGEOM;
         tri[3 * ntri] = u;
         tri[3 * ntri + 1] = v;
         tri[3 * ntri + 2] = w;
     }
-    free(next);
+    free(e.next);
+    free(e.convex);
     return rc;
 }
 

@@ -54,50 +54,67 @@ static void write_msh22(FILE *f, const nof_mesh *m, const io_cells *c, const io_
     fprintf(f, "$EndElements\n");
 }
 
-/* bounding box (scaled) of the elements [lo, hi) with the tag */
-static void group_box(const nof_mesh *m, const io_cells *c, int32_t lo, int32_t hi,
-                      int32_t tag, double s, double box[6])
+typedef struct msh_order {
+    int32_t group; /* boundary groups 0..nbnd-1, then region groups */
+    int32_t shape;
+    int32_t e;
+} msh_order;
+
+static int order_cmp(const void *a, const void *b)
 {
-    for (int k = 0; k < 3; k++) {
-        box[k] = HUGE_VAL;
-        box[k + 3] = -HUGE_VAL;
-    }
-    for (int32_t e = lo; e < hi; e++)
-        if (c->tag[e] == tag)
-            for (nof_idx k = c->off[e]; k < c->off[e + 1]; k++)
-                for (int a = 0; a < 3; a++) {
-                    double x = a < m->dim ? m->xyz[(size_t)m->dim * c->verts[k] + a] * s : 0;
-                    if (x < box[a])
-                        box[a] = x;
-                    if (x > box[a + 3])
-                        box[a + 3] = x;
-                }
+    const msh_order *p = a, *q = b;
+    if (p->group != q->group)
+        return p->group < q->group ? -1 : 1;
+    if (p->shape != q->shape)
+        return p->shape < q->shape ? -1 : 1;
+    return (p->e > q->e) - (p->e < q->e);
 }
 
-static void write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_names *nm,
-                        double s)
+static int write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_names *nm,
+                       double s)
 {
     int d = m->dim;
+    int32_t ngroups = nm->nbnd + nm->nreg;
+    /* elements in blocks of one (group, shape), each block in mesh order */
+    msh_order *ord = nof_xrealloc_array(NULL, (size_t)c->n, sizeof *ord);
+    double *box = nof_xrealloc_array(NULL, (size_t)ngroups * 6, sizeof *box);
+    if (!ord || !box) {
+        free(ord);
+        free(box);
+        return NOF_ENOMEM;
+    }
+    for (int32_t g = 0; g < ngroups; g++)
+        for (int k = 0; k < 3; k++) {
+            box[6 * g + k] = HUGE_VAL;
+            box[6 * g + 3 + k] = -HUGE_VAL;
+        }
+    for (int32_t e = 0; e < c->n; e++) {
+        int32_t g = e < c->nbnd ? io_names_bnd_index(nm, c->tag[e])
+                                : nm->nbnd + io_names_reg_index(nm, c->tag[e]);
+        ord[e] = (msh_order){g, c->shape[e], e};
+        for (nof_idx k = c->off[e]; k < c->off[e + 1]; k++)
+            for (int a = 0; a < 3; a++) {
+                double x = a < d ? m->xyz[(size_t)d * c->verts[k] + a] * s : 0;
+                box[6 * g + a] = fmin(box[6 * g + a], x);
+                box[6 * g + 3 + a] = fmax(box[6 * g + 3 + a], x);
+            }
+    }
+    qsort(ord, (size_t)c->n, sizeof *ord, order_cmp);
+
     fprintf(f, "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
     write_physical_names(f, m, nm);
     /* one model entity per physical group: entity tag = physical tag */
     int nreg_ent = nm->nreg ? nm->nreg : 1;
     fprintf(f, "$Entities\n0 %d %d %d\n", d == 2 ? (int)nm->nbnd : 0,
             d == 2 ? nreg_ent : (int)nm->nbnd, d == 3 ? nreg_ent : 0);
-    for (int32_t i = 0; i < nm->nbnd; i++) {
-        double b[6];
-        group_box(m, c, 0, c->nbnd, nm->bnd_marker[i], s, b);
-        fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g 1 %d 0\n", (int)nm->bnd_marker[i],
-                b[0], b[1], b[2], b[3], b[4], b[5], (int)nm->bnd_marker[i]);
+    for (int32_t g = 0; g < ngroups; g++) {
+        const double *b = box + 6 * g;
+        int32_t tag = g < nm->nbnd ? nm->bnd_marker[g] : nm->reg_id[g - nm->nbnd];
+        fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g 1 %d 0\n", (int)tag, b[0], b[1],
+                b[2], b[3], b[4], b[5], (int)tag);
     }
     if (nm->nreg == 0)
         fprintf(f, "1 0 0 0 0 0 0 0 0\n");
-    for (int32_t i = 0; i < nm->nreg; i++) {
-        double b[6];
-        group_box(m, c, c->nbnd, c->n, nm->reg_id[i], s, b);
-        fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g 1 %d 0\n", (int)nm->reg_id[i],
-                b[0], b[1], b[2], b[3], b[4], b[5], (int)nm->reg_id[i]);
-    }
     fprintf(f, "$EndEntities\n");
     /* all nodes in one block, classified on the first region's entity */
     int node_ent = nm->nreg ? nm->reg_id[0] : 1;
@@ -112,42 +129,31 @@ static void write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_
         }
     }
     fprintf(f, "$EndNodes\n");
-    /* element blocks: (entity, shape), boundaries first, each in mesh order */
     int nblocks = 0;
-    for (int pass = 0; pass < 2; pass++) {
-        if (pass == 1)
-            fprintf(f, "$Elements\n%d %d %d %d\n", nblocks, (int)c->n, c->n ? 1 : 0, (int)c->n);
-        int tagno = 1;
-        for (int grp = 0; grp < 2; grp++) {
-            int32_t ng = grp == 0 ? nm->nbnd : nm->nreg;
-            int32_t lo = grp == 0 ? 0 : c->nbnd, hi = grp == 0 ? c->nbnd : c->n;
-            for (int32_t g = 0; g < ng; g++) {
-                int32_t tag = grp == 0 ? nm->bnd_marker[g] : nm->reg_id[g];
-                for (int shape = IO_LINE; shape <= IO_PRISM; shape++) {
-                    int32_t count = 0;
-                    for (int32_t e = lo; e < hi; e++)
-                        count += c->tag[e] == tag && c->shape[e] == shape;
-                    if (!count)
-                        continue;
-                    if (pass == 0) {
-                        nblocks++;
-                        continue;
-                    }
-                    fprintf(f, "%d %d %d %d\n", grp == 0 ? d - 1 : d, (int)tag,
-                            gmsh_type(shape), (int)count);
-                    for (int32_t e = lo; e < hi; e++) {
-                        if (c->tag[e] != tag || c->shape[e] != shape)
-                            continue;
-                        fprintf(f, "%d", tagno++);
-                        for (nof_idx k = c->off[e]; k < c->off[e + 1]; k++)
-                            fprintf(f, " %d", (int)c->verts[k] + 1);
-                        fputc('\n', f);
-                    }
-                }
-            }
+    for (int32_t i = 0; i < c->n; i++)
+        nblocks += i == 0 || ord[i].group != ord[i - 1].group || ord[i].shape != ord[i - 1].shape;
+    fprintf(f, "$Elements\n%d %d %d %d\n", nblocks, (int)c->n, c->n ? 1 : 0, (int)c->n);
+    for (int32_t i = 0; i < c->n;) {
+        int32_t j = i;
+        while (j < c->n && ord[j].group == ord[i].group && ord[j].shape == ord[i].shape)
+            j++;
+        int32_t g = ord[i].group;
+        int32_t tag = g < nm->nbnd ? nm->bnd_marker[g] : nm->reg_id[g - nm->nbnd];
+        fprintf(f, "%d %d %d %d\n", g < nm->nbnd ? d - 1 : d, (int)tag,
+                gmsh_type(ord[i].shape), (int)(j - i));
+        for (int32_t k = i; k < j; k++) {
+            int32_t e = ord[k].e;
+            fprintf(f, "%d", (int)k + 1);
+            for (nof_idx q = c->off[e]; q < c->off[e + 1]; q++)
+                fprintf(f, " %d", (int)c->verts[q] + 1);
+            fputc('\n', f);
         }
+        i = j;
     }
     fprintf(f, "$EndElements\n");
+    free(ord);
+    free(box);
+    return 0;
 }
 
 int io_write_msh(const nof_mesh *m, const char *path, int version41,
@@ -167,10 +173,15 @@ int io_write_msh(const nof_mesh *m, const char *path, int version41,
     rc = io_out_open(&out, path, err);
     if (rc == 0) {
         if (version41)
-            write_msh41(out.f, m, &c, &nm, o->scale);
+            rc = write_msh41(out.f, m, &c, &nm, o->scale);
         else
             write_msh22(out.f, m, &c, &nm, o->scale);
-        rc = io_out_commit(&out, 1, err);
+        if (rc) {
+            io_out_abort(&out, 1);
+            rc = nof_error_set(err, rc, "%s: out of memory", path);
+        } else {
+            rc = io_out_commit(&out, 1, err);
+        }
     }
     io_names_free(&nm);
     io_cells_free(&c);

@@ -231,6 +231,47 @@ void nof_plc_facets_free(nof_plc_facets *f)
     free(f);
 }
 
+static int check_duplicates(const char *path, const nof_mesh *m, long base, const int *vline,
+                            nof_error *err);
+
+/* Is the projected polygon simple?  The PSLG checks (exact) on its n edges, plus equal
+ * projected positions.  NOF_EGEOM when not. */
+static int check_simple(const double *pts, int n)
+{
+    for (int i = 0; i < n; i++)
+        for (int k = i + 1; k < n && n <= 64; k++)
+            if (pts[2 * i] == pts[2 * k] && pts[2 * i + 1] == pts[2 * k + 1])
+                return NOF_EGEOM;
+    nof_mesh *m = nof_mesh_new(2);
+    int *lines = calloc((size_t)n, sizeof *lines);
+    int rc = (!m || !lines || nof_mesh_reserve(m, n, n, 0, 0, 0)) ? NOF_ENOMEM : 0;
+    for (int i = 0; i < n && rc == 0; i++)
+        nof_mesh_add_point(m, pts + 2 * i, 0, NOF_NONE, 0, NULL);
+    for (int i = 0; i < n && rc == 0; i++) {
+        nof_idx e[2] = {i, (i + 1) % n};
+        nof_mesh_add_boundary(m, e, 0, NOF_NONE, NOF_NONE, 0, NULL);
+    }
+    if (rc == 0 && n > 64) { /* sorted duplicate test for long polygons */
+        int *lineno = calloc((size_t)n, sizeof *lineno);
+        nof_error e = {0};
+        rc = !lineno ? NOF_ENOMEM : check_duplicates("", m, 0, lineno, &e);
+        if (rc && rc != NOF_ENOMEM)
+            rc = NOF_EGEOM;
+        free(lineno);
+    }
+    if (rc == 0) {
+        nof_error e = {0};
+        rc = io_validate_pslg(m, "", lines, lines, &e);
+        if (rc == NOF_ENOMEM || e.code == NOF_ENOMEM)
+            rc = NOF_ENOMEM;
+        else if (rc)
+            rc = NOF_EGEOM;
+    }
+    free(lines);
+    nof_mesh_free(m);
+    return rc;
+}
+
 /* Appends facet polygon v[0..n-1] to the facet list and its ear-cut triangles to m. */
 static int add_facet(io_lines *L, nof_mesh *m, nof_plc_facets *pf, const nof_idx *v, int n,
                      int32_t marker, long fid, geom_lines *gl, int line, nof_error *err)
@@ -260,7 +301,9 @@ static int add_facet(io_lines *L, nof_mesh *m, nof_plc_facets *pf, const nof_idx
         pts[2 * i] = m->xyz[3 * (size_t)v[i] + u];
         pts[2 * i + 1] = m->xyz[3 * (size_t)v[i] + w];
     }
-    rc = io_earcut(pts, n, tri);
+    rc = check_simple(pts, n);
+    if (rc == 0)
+        rc = io_earcut(pts, n, tri);
     if (rc == NOF_ENOMEM) {
         rc = oom(L->path, err);
         goto done;

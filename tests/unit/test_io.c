@@ -547,6 +547,58 @@ static void test_earcut(void **state)
     check_earcut(line, 3, NOF_EGEOM);
 }
 
+/* Random star-shaped polygons on a small integer grid (many collinear vertices): n - 2
+ * positive triangles whose areas add up exactly to the polygon's. */
+static void test_earcut_random(void **state)
+{
+    (void)state;
+    unsigned seed = 777;
+    int rounds = getenv("NOF_TEST_QUICK") ? 100 : 1000, checked = 0;
+    for (int round = 0; round < rounds; round++) {
+        double p[2 * 60], ang[60];
+        int n = 0, want = 3 + round % 50;
+        while (n < want) {
+            seed = seed * 1103515245u + 12345u;
+            int x = (int)((seed >> 16) % 13) - 6;
+            seed = seed * 1103515245u + 12345u;
+            int y = (int)((seed >> 16) % 13) - 6;
+            if (x == 0 && y == 0)
+                continue;
+            int clash = 0; /* one vertex per direction from the centre */
+            for (int k = 0; k < n; k++)
+                clash |= p[2 * k] * y - p[2 * k + 1] * x == 0 && p[2 * k] * x + p[2 * k + 1] * y > 0;
+            if (clash) {
+                if (n > 0 && round % 7 == 0)
+                    break; /* sometimes fewer vertices */
+                continue;
+            }
+            p[2 * n] = x, p[2 * n + 1] = y, ang[n] = atan2(y, x);
+            n++;
+        }
+        if (n < 3)
+            continue;
+        for (int i = 1; i < n; i++) /* sort by angle */
+            for (int j = i; j > 0 && ang[j - 1] > ang[j]; j--) {
+                double t = ang[j];
+                ang[j] = ang[j - 1], ang[j - 1] = t;
+                for (int k = 0; k < 2; k++) {
+                    t = p[2 * j + k];
+                    p[2 * j + k] = p[2 * j - 2 + k], p[2 * j - 2 + k] = t;
+                }
+            }
+        int star = 1; /* the centre sees every edge from inside: gaps below pi */
+        for (int i = 0; i < n; i++) {
+            double g = i + 1 < n ? ang[i + 1] - ang[i] : ang[0] + 2 * M_PI - ang[i];
+            star &= g < M_PI - 1e-9;
+        }
+        if (!star)
+            continue;
+        check_earcut(p, n, 0);
+        checked++;
+    }
+    assert_true(checked > rounds / 2);
+}
+
 static void test_roundtrip_2d(void **state)
 {
     (void)state;
@@ -1092,6 +1144,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_bad_catalogue),
         cmocka_unit_test(test_earcut),
         cmocka_unit_test(test_random_intersections),
+        cmocka_unit_test(test_earcut_random),
         cmocka_unit_test(test_roundtrip_2d),
         cmocka_unit_test(test_roundtrip_3d),
         cmocka_unit_test(test_msh22_exact),
