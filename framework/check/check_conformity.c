@@ -103,10 +103,70 @@ static int segment_recovered(chk_ctx *c, nof_idx A, nof_idx B, double M)
     return v == B;
 }
 
+/* One geometry triangle with its tolerance band (see the file comment). */
+typedef struct tri_geom {
+    const double *a, *b, *cc;
+    double n[3], len, tol, ctr[3], rad, area, L;
+} tri_geom;
+
+static void tri_geom_init(tri_geom *g, const double *a, const double *b, const double *cc,
+                          double M)
+{
+    g->a = a;
+    g->b = b;
+    g->cc = cc;
+    double u[3], v[3];
+    for (int k = 0; k < 3; k++) {
+        u[k] = b[k] - a[k];
+        v[k] = cc[k] - a[k];
+        g->ctr[k] = (a[k] + b[k] + cc[k]) / 3.0;
+    }
+    g->n[0] = u[1] * v[2] - u[2] * v[1];
+    g->n[1] = u[2] * v[0] - u[0] * v[2];
+    g->n[2] = u[0] * v[1] - u[1] * v[0];
+    g->len = sqrt(g->n[0] * g->n[0] + g->n[1] * g->n[1] + g->n[2] * g->n[2]);
+    g->area = 0.5 * g->len;
+    const double *V[3] = {a, b, cc};
+    g->L = g->rad = 0.0;
+    for (int k = 0; k < 3; k++) {
+        double e = 0.0, d = 0.0;
+        for (int q = 0; q < 3; q++) {
+            double x = V[(k + 1) % 3][q] - V[k][q];
+            e += x * x;
+            d += (V[k][q] - g->ctr[q]) * (V[k][q] - g->ctr[q]);
+        }
+        g->L = fmax(g->L, sqrt(e));
+        g->rad = fmax(g->rad, sqrt(d));
+    }
+    g->tol = 1e-10 * g->L + 64.0 * DBL_EPSILON * M;
+}
+
+/* x within tol of the plane and of the inside of the triangle */
+static int on_triangle(const tri_geom *g, const double *x)
+{
+    if (!(g->len > 0))
+        return 0;
+    double e[3] = {x[0] - g->a[0], x[1] - g->a[1], x[2] - g->a[2]};
+    if (fabs(e[0] * g->n[0] + e[1] * g->n[1] + e[2] * g->n[2]) / g->len > g->tol)
+        return 0;
+    const double *V[3] = {g->a, g->b, g->cc};
+    for (int k = 0; k < 3; k++) {
+        const double *p = V[k], *r = V[(k + 1) % 3];
+        double u[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+        double w[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+        double cr[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                        u[0] * w[1] - u[1] * w[0]};
+        double side = (cr[0] * g->n[0] + cr[1] * g->n[1] + cr[2] * g->n[2]) / g->len;
+        double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        if (side < -g->tol * ul)
+            return 0;
+    }
+    return 1;
+}
+
 typedef struct facet_gather {
     chk_ctx *c;
-    const double *a, *b, *cc;
-    double n[3], nn, tol;
+    const tri_geom *tg;
     nof_idx *pts;
     int64_t npts, cap;
     int rc;
@@ -115,24 +175,8 @@ typedef struct facet_gather {
 static int gather_visit(void *ctx, nof_idx q)
 {
     facet_gather *g = ctx;
-    const double *x = chk_point(g->c, q);
-    double e[3] = {x[0] - g->a[0], x[1] - g->a[1], x[2] - g->a[2]};
-    double len = sqrt(g->nn);
-    if (fabs(e[0] * g->n[0] + e[1] * g->n[1] + e[2] * g->n[2]) / len > g->tol)
+    if (!on_triangle(g->tg, chk_point(g->c, q)))
         return 0;
-    /* inside the triangle, up to tol: distance to each edge line, in the plane */
-    const double *V[3] = {g->a, g->b, g->cc};
-    for (int k = 0; k < 3; k++) {
-        const double *p = V[k], *r = V[(k + 1) % 3];
-        double u[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-        double w[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
-        double cr[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-                        u[0] * w[1] - u[1] * w[0]};
-        double side = (cr[0] * g->n[0] + cr[1] * g->n[1] + cr[2] * g->n[2]) / len;
-        double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-        if (side < -g->tol * ul)
-            return 0;
-    }
     if (g->npts == g->cap) {
         int64_t cap = g->cap ? 2 * g->cap : 64;
         nof_idx *p = nof_xrealloc_array(g->pts, (size_t)cap, sizeof *p);
@@ -165,37 +209,22 @@ static double tri_area(const double *a, const double *b, const double *cc)
     return 0.5 * sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 }
 
-/* 3D: the mesh faces lying in the geometry triangle cover its area. */
-static int facet_recovered(chk_ctx *c, nof_idx A, nof_idx B, nof_idx C, double M,
-                           int64_t *stamp, int64_t id, int *rc)
+/* 3D: the mesh faces lying in one planar geometry facet (its triangles tg[0..n)) cover its
+ * area.  A face lies in the facet when its vertices and its centroid do (tolerance).  The
+ * facet, not each of its triangles, is the unit: a mesh need not keep the diagonals the
+ * facet was cut with. */
+static int facet_recovered(chk_ctx *c, const tri_geom *tg, int64_t n, int64_t *stamp,
+                           int64_t id, int *rc)
 {
-    const double *a = chk_point(c, A), *b = chk_point(c, B), *cc = chk_point(c, C);
-    facet_gather g = {.c = c, .a = a, .b = b, .cc = cc};
-    double u[3], v[3], L = 0.0, ctr[3], rad = 0.0;
-    for (int k = 0; k < 3; k++) {
-        u[k] = b[k] - a[k];
-        v[k] = cc[k] - a[k];
-        ctr[k] = (a[k] + b[k] + cc[k]) / 3.0;
+    facet_gather g = {.c = c};
+    double area = 0.0, slack = 0.0;
+    for (int64_t i = 0; i < n && !g.rc; i++) {
+        g.tg = &tg[i];
+        area += tg[i].area;
+        slack += 3.0 * tg[i].L * tg[i].tol;
+        chk_grid_ball(&c->grid, tg[i].ctr, tg[i].rad * (1.0 + 1e-9) + 2.0 * tg[i].tol,
+                      gather_visit, &g);
     }
-    g.n[0] = u[1] * v[2] - u[2] * v[1];
-    g.n[1] = u[2] * v[0] - u[0] * v[2];
-    g.n[2] = u[0] * v[1] - u[1] * v[0];
-    g.nn = g.n[0] * g.n[0] + g.n[1] * g.n[1] + g.n[2] * g.n[2];
-    const double *V[3] = {a, b, cc};
-    for (int k = 0; k < 3; k++) {
-        double e = 0.0, d = 0.0;
-        for (int q = 0; q < 3; q++) {
-            double x = V[(k + 1) % 3][q] - V[k][q];
-            e += x * x;
-            d += (V[k][q] - ctr[q]) * (V[k][q] - ctr[q]);
-        }
-        L = fmax(L, sqrt(e));
-        rad = fmax(rad, sqrt(d));
-    }
-    if (!(g.nn > 0))
-        return 0;
-    g.tol = 1e-10 * L + 64.0 * DBL_EPSILON * M;
-    chk_grid_ball(&c->grid, ctr, rad * (1.0 + 1e-9) + 2.0 * g.tol, gather_visit, &g);
     if (g.rc) {
         free(g.pts);
         *rc = NOMEM(c);
@@ -205,6 +234,8 @@ static int facet_recovered(chk_ctx *c, nof_idx A, nof_idx B, nof_idx C, double M
     double covered = 0.0;
     for (int64_t i = 0; i < g.npts; i++) {
         nof_idx p = g.pts[i];
+        if (i > 0 && p == g.pts[i - 1])
+            continue;
         for (int64_t q = c->vstart[p]; q < c->vstart[p + 1]; q++) {
             int64_t t = c->vinc[q];
             for (int f = 0; f < 4; f++) {
@@ -214,15 +245,22 @@ static int facet_recovered(chk_ctx *c, nof_idx A, nof_idx B, nof_idx C, double M
                     !in_set(g.pts, g.npts, F->v[1]) || !in_set(g.pts, g.npts, F->v[2]))
                     continue;
                 stamp[fi] = id;
+                const double *A = chk_point(c, F->v[0]), *B = chk_point(c, F->v[1]),
+                             *C = chk_point(c, F->v[2]);
+                double ctr[3] = {(A[0] + B[0] + C[0]) / 3.0, (A[1] + B[1] + C[1]) / 3.0,
+                                 (A[2] + B[2] + C[2]) / 3.0};
+                int inside = 0;
+                for (int64_t k = 0; k < n && !inside; k++)
+                    inside = on_triangle(&tg[k], ctr);
+                if (!inside)
+                    continue;
                 c->fc[fi].kind |= CHK_FK_GEOMETRY;
-                covered += tri_area(chk_point(c, F->v[0]), chk_point(c, F->v[1]),
-                                    chk_point(c, F->v[2]));
+                covered += tri_area(A, B, C);
             }
         }
     }
     free(g.pts);
-    double area = 0.5 * sqrt(g.nn);
-    return fabs(covered - area) <= 1e-9 * area + 3.0 * L * g.tol;
+    return area > 0 && fabs(covered - area) <= 1e-9 * area + slack;
 }
 
 /* Is the point x in the closed simplex t?  Exact. */
@@ -329,6 +367,114 @@ static int check_regions(chk_ctx *c, const nof_mesh *seeds, int barrier_geometry
     return 0;
 }
 
+typedef struct gedge {
+    nof_idx lo, hi;
+    int64_t tri;
+} gedge;
+
+static int cmp_gedge(const void *x, const void *y)
+{
+    const gedge *p = x, *q = y;
+    if (p->lo != q->lo)
+        return p->lo < q->lo ? -1 : 1;
+    if (p->hi != q->hi)
+        return p->hi < q->hi ? -1 : 1;
+    return (p->tri > q->tri) - (p->tri < q->tri);
+}
+
+static int cmp_i64_pair(const void *x, const void *y)
+{
+    const int64_t *p = x, *q = y;
+    if (p[0] != q[0])
+        return p[0] < q[0] ? -1 : 1;
+    return (p[1] > q[1]) - (p[1] < q[1]);
+}
+
+/* 3D: the geometry's triangles grouped into its planar facets (edge-adjacent, coplanar
+ * (exact), same marker), each facet checked for recovery. */
+static int geometry_facets3(chk_ctx *c, const nof_mesh *g, const pt_key *keys, int64_t nk,
+                            double M, int64_t *stamp)
+{
+    nof_check_report *r = c->r;
+    int64_t nt = g->nb;
+    gedge *ge = malloc(((size_t)nt * 3 + 1) * sizeof *ge);
+    int64_t *uf = malloc(((size_t)nt + 1) * sizeof *uf);
+    int64_t (*order)[2] = malloc(((size_t)nt + 1) * sizeof *order);
+    tri_geom *tg = malloc(((size_t)nt + 1) * sizeof *tg);
+    if (!ge || !uf || !order || !tg) {
+        free(ge);
+        free(uf);
+        free(order);
+        free(tg);
+        return NOMEM(c);
+    }
+    const nof_idx *bv = g->bverts;
+    for (int64_t t = 0; t < nt; t++) {
+        uf[t] = t;
+        for (int k = 0; k < 3; k++) {
+            nof_idx a = bv[3 * t + k], b = bv[3 * t + (k + 1) % 3];
+            ge[3 * t + k] = (gedge){a < b ? a : b, a < b ? b : a, t};
+        }
+    }
+    qsort(ge, (size_t)nt * 3, sizeof *ge, cmp_gedge);
+    for (int64_t i = 0; i < 3 * nt;) {
+        int64_t j = i + 1;
+        while (j < 3 * nt && ge[j].lo == ge[i].lo && ge[j].hi == ge[i].hi)
+            j++;
+        for (int64_t p = i; p < j; p++)
+            for (int64_t q = p + 1; q < j; q++) {
+                int64_t s = ge[p].tri, t = ge[q].tri;
+                int32_t ms = g->bmarker ? g->bmarker[s] : 0, mt = g->bmarker ? g->bmarker[t] : 0;
+                if (ms != mt)
+                    continue;
+                const double *X = g->xyz;
+                int coplanar = 1;
+                for (int k = 0; k < 3 && coplanar; k++)
+                    coplanar = nof_orient3d(X + 3 * (size_t)bv[3 * s], X + 3 * (size_t)bv[3 * s + 1],
+                                            X + 3 * (size_t)bv[3 * s + 2],
+                                            X + 3 * (size_t)bv[3 * t + k]) == 0;
+                if (!coplanar)
+                    continue;
+                int64_t a = uf_root(uf, s), b = uf_root(uf, t);
+                if (a != b)
+                    uf[a < b ? b : a] = a < b ? a : b;
+            }
+        i = j;
+    }
+    for (int64_t t = 0; t < nt; t++) {
+        order[t][0] = uf_root(uf, t);
+        order[t][1] = t;
+    }
+    qsort(order, (size_t)nt, sizeof *order, cmp_i64_pair);
+    int rc = 0;
+    for (int64_t i = 0; i < nt && !rc;) {
+        int64_t j = i, n = 0;
+        int ok = 1;
+        while (j < nt && order[j][0] == order[i][0]) {
+            int64_t t = order[j][1];
+            const double *P[3];
+            for (int k = 0; k < 3 && ok; k++) {
+                nof_idx v = find_point(keys, nk, 3, g->xyz + 3 * (size_t)bv[3 * t + k]);
+                ok = v != NOF_NONE;
+                P[k] = ok ? chk_point(c, v) : NULL;
+            }
+            if (ok)
+                tri_geom_init(&tg[n++], P[0], P[1], P[2], M);
+            j++;
+        }
+        r->geometry_facets++;
+        if (ok)
+            ok = facet_recovered(c, tg, n, stamp, order[i][0], &rc);
+        r->missing_geometry_facets += !ok;
+        i = j;
+    }
+    free(ge);
+    free(uf);
+    free(order);
+    free(tg);
+    return rc;
+}
+
 int chk_conformity(chk_ctx *c)
 {
     nof_check_report *r = c->r;
@@ -359,18 +505,17 @@ int chk_conformity(chk_ctx *c)
         qsort(keys, (size_t)nk, sizeof *keys, cmp_pt_key);
         for (int64_t i = 0; i < c->nf; i++)
             stamp[i] = -1;
-        r->geometry_facets = g->nb;
-        for (nof_idx j = 0; j < g->nb && !rc; j++) {
-            nof_idx v[3] = {NOF_NONE, NOF_NONE, NOF_NONE};
-            int ok = 1;
-            for (int k = 0; k < d; k++) {
-                v[k] = find_point(keys, nk, d, g->xyz + (size_t)d * g->bverts[(size_t)d * j + k]);
-                ok &= v[k] != NOF_NONE;
+        if (d == 2) {
+            r->geometry_facets = g->nb;
+            for (nof_idx j = 0; j < g->nb; j++) {
+                nof_idx a = find_point(keys, nk, 2, g->xyz + 2 * (size_t)g->bverts[2 * (size_t)j]);
+                nof_idx b =
+                    find_point(keys, nk, 2, g->xyz + 2 * (size_t)g->bverts[2 * (size_t)j + 1]);
+                int ok = a != NOF_NONE && b != NOF_NONE && segment_recovered(c, a, b, M);
+                r->missing_geometry_facets += !ok;
             }
-            if (ok)
-                ok = d == 2 ? segment_recovered(c, v[0], v[1], M)
-                            : facet_recovered(c, v[0], v[1], v[2], M, stamp, j, &rc);
-            r->missing_geometry_facets += !ok;
+        } else {
+            rc = geometry_facets3(c, g, keys, nk, M, stamp);
         }
         free(keys);
         free(stamp);

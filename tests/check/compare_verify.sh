@@ -27,9 +27,9 @@ expected() {
     esac
 }
 
-compare() { # name file [expected]
+compare() { # name file [expected]   (GEOM=file: also check conformity to it)
     name=$1 file=$2 want=${3:-}
-    "$NOFFSET" check "$file" >"$tmp/out" 2>&1
+    "$NOFFSET" check "$file" ${GEOM:+--geometry "$GEOM"} >"$tmp/out" 2>&1
     got=$?
     ref=""
     if [ $have_verify = 1 ]; then
@@ -123,11 +123,13 @@ fi
 # TetGen on a shared 3D geometry: with the default optimisation and with -O0
 geo="$top/../shared/geometry/cube-corner.poly"
 if command -v tetgen >/dev/null 2>&1 && [ -f "$geo" ]; then
-    for flags in pqAO0 pqA pA; do
-        cp "$geo" "$tmp/g_$flags.poly"
-        (cd "$tmp" && tetgen -Q"$flags" "g_$flags.poly" >/dev/null 2>&1)
-        if [ -f "$tmp/g_$flags.1.node" ]; then
-            compare "tetgen-$flags" "$tmp/g_$flags.1.node"
+    for flags in pqAO0 pqA pA pqAO0a0.0005; do
+        b=g_$(echo "$flags" | tr . _)
+        cp "$geo" "$tmp/$b.poly"
+        (cd "$tmp" && tetgen -Q"$flags" "$b.poly" >/dev/null 2>&1)
+        if [ -f "$tmp/$b.1.node" ]; then
+            compare "tetgen-$flags" "$tmp/$b.1.node"
+            GEOM=$geo compare "tetgen-$flags --geometry" "$tmp/$b.1.node"
         fi
     done
 fi

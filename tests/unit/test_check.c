@@ -558,6 +558,65 @@ static void test_kuhn_cube_passes(void **state)
     nof_mesh_free(m);
 }
 
+/* the unit cube as a PLC: six square facets, each cut along the diagonal NOT used by the
+ * Kuhn cube where possible, two region seeds optional */
+static nof_mesh *cube_geometry(int extra_facet)
+{
+    nof_mesh *g = nof_mesh_new(3);
+    assert_non_null(g);
+    for (int i = 0; i < 8; i++)
+        assert_int_equal(nof_mesh_add_point(g, cube[i], NOF_LAYER_NONE, NOF_NONE, NOF_PF_INPUT,
+                                            NULL), 0);
+    static const nof_idx quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                        {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+    for (int f = 0; f < 6; f++) {
+        const nof_idx *q = quads[f];
+        nof_idx t1[3] = {q[1], q[2], q[3]}, t2[3] = {q[1], q[3], q[0]};
+        assert_int_equal(nof_mesh_add_boundary(g, t1, f + 1, NOF_NONE, NOF_NONE, 0, NULL), 0);
+        assert_int_equal(nof_mesh_add_boundary(g, t2, f + 1, NOF_NONE, NOF_NONE, 0, NULL), 0);
+    }
+    if (extra_facet) { /* the triangle 1 3 4 cuts through the Kuhn cube: no union of faces */
+        nof_idx t[3] = {1, 3, 4};
+        assert_int_equal(nof_mesh_add_boundary(g, t, 9, NOF_NONE, NOF_NONE, 0, NULL), 0);
+    }
+    double seed[3] = {0.6, 0.3, 0.2};
+    assert_int_equal(nof_mesh_add_seed(g, seed, 1), 0);
+    return g;
+}
+
+static void test_3d_conformity_to_geometry(void **state)
+{
+    (void)state;
+    nof_mesh *m = kuhn_cube();
+    nof_mesh *g = cube_geometry(0);
+    nof_check_report r;
+    run(m, g, &r);
+    assert_int_equal(r.geometry_facets, 6);
+    assert_int_equal(r.missing_geometry_facets, 0);
+    assert_int_equal(r.hull_off_geometry, 0);
+    assert_int_equal(r.wrong_region_elements, 0);
+    assert_int_equal(r.conforming, 1);
+    assert_int_equal(r.bmcdt, 1);
+    nof_check_report_free(&r);
+    nof_mesh_free(g);
+    g = cube_geometry(1);
+    run(m, g, &r);
+    assert_int_equal(r.geometry_facets, 7);
+    assert_int_equal(r.missing_geometry_facets, 1);
+    assert_int_equal(r.conforming, 0);
+    nof_check_report_free(&r);
+    /* wrong region id on one tetrahedron */
+    nof_mesh_free(g);
+    g = cube_geometry(0);
+    m->eregion[3] = 2;
+    run(m, g, &r);
+    assert_int_equal(r.wrong_region_elements, 1);
+    assert_int_equal(r.conforming, 0);
+    nof_check_report_free(&r);
+    nof_mesh_free(g);
+    nof_mesh_free(m);
+}
+
 static void test_3d_nondelaunay_pair(void **state)
 {
     (void)state;
@@ -747,6 +806,7 @@ int main(void)
         cmocka_unit_test(test_polygon_cells_split),
         cmocka_unit_test(test_random_grids),
         cmocka_unit_test(test_kuhn_cube_passes),
+        cmocka_unit_test(test_3d_conformity_to_geometry),
         cmocka_unit_test(test_3d_nondelaunay_pair),
         cmocka_unit_test(test_equatorial_violation),
         cmocka_unit_test(test_3d_overlap_nested),
