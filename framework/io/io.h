@@ -87,7 +87,9 @@ int nof_read_sidecar(const char *json_path, nof_mesh *m, cJSON **suggested, nof_
  *          when present, .poly (2D segments) or .face (3D faces) as boundary entities.
  * A sibling <base>.json sidecar is not read here (use nof_read_sidecar).
  * Triangles are made counter-clockwise and tetrahedra positive (exact predicates) when
- * the file has them the other way round; degenerate elements are an error.
+ * the file has them the other way round; degenerate elements are an error.  Prisms
+ * (a0 a1 a2 b0 b1 b2, ai-bi the vertical edges) come back with orient3d(a0,a1,a2,b0) > 0,
+ * like tetrahedra; writers turn 3D elements into each format's own convention.
  */
 int nof_read_mesh(const char *path, nof_mesh **out, nof_error *err);
 
@@ -112,9 +114,11 @@ typedef struct nof_cell_flags {
 typedef struct nof_write_options {
     int32_t format;          /* enum nof_mesh_format */
     double scale;            /* coordinates are multiplied by it (um -> cm: 1e-4); 0 = 1 */
-    int32_t keep_quads;      /* 1: 4-vertex NOF_CELL_POLYGON cells written as quads (msh41,
-                              * vtu; VTU also keeps other polygons and prisms); 0: all cells
-                              * split into simplices.  msh22 and node always split. */
+    int32_t keep_quads;      /* 1: 4-vertex NOF_CELL_POLYGON cells written as quads and
+                              * NOF_CELL_PRISM cells as prisms (msh41, vtu), other polygons
+                              * split; 0: all cells split into simplices (exact ear cutting,
+                              * prisms into 3 tets by the smallest-index diagonal rule).
+                              * msh22, node and svg always split. */
     int32_t nflags;
     const nof_cell_flags *flags;
     /* SVG only */

@@ -77,8 +77,9 @@ int io_names_reg_index(const io_names *nm, int32_t id);     /* -1 if absent */
 int io_names_bnd_index(const io_names *nm, int32_t marker); /* -1 if absent */
 
 /* The elements a writer emits, in this order: boundary entities with a marker (tag =
- * marker, src = -1), simplices (tag = region, src = t), cells (split into simplices, or
- * kept whole when keep_quads and the format knows the shape; src = ne + k). */
+ * marker, src = -1 - j for entity j), simplices (tag = region, src = t), cells (split
+ * into simplices, or kept whole when keep_quads and the format knows the shape;
+ * src = ne + k). */
 enum io_shape { IO_LINE = 1, IO_TRI = 2, IO_QUAD = 3, IO_TET = 4, IO_PRISM = 5 };
 typedef struct io_cells {
     int32_t n, nbnd;   /* all of them; the first nbnd are boundary entities */

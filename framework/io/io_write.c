@@ -308,7 +308,7 @@ int io_cells_build(const nof_mesh *m, int keep_quads, io_cells *c, const char *p
     for (nof_idx j = 0; j < m->nb && rc == 0; j++)
         if (m->bmarker[j] != NOF_NONE)
             rc = cells_push(c, &cap, &vcap, d == 2 ? IO_LINE : IO_TRI,
-                            m->bverts + (size_t)d * j, m->bmarker[j], -1);
+                            m->bverts + (size_t)d * j, m->bmarker[j], -1 - j);
     c->nbnd = c->n;
     for (nof_idx t = 0; t < m->ne && rc == 0; t++)
         rc = cells_push(c, &cap, &vcap, d == 2 ? IO_TRI : IO_TET,
@@ -365,7 +365,7 @@ int io_cells_positive_tags(const io_cells *c, const char *path, nof_error *err)
             return nof_error_set(err, NOF_EINVAL,
                                  "%s: %s %d has %s %d; Gmsh needs positive physical tags",
                                  path, i < c->nbnd ? "boundary entity" : "element",
-                                 i < c->nbnd ? (int)i : (int)c->src[i],
+                                 i < c->nbnd ? (int)(-1 - c->src[i]) : (int)c->src[i],
                                  i < c->nbnd ? "marker" : "region", (int)c->tag[i]);
     return 0;
 }
