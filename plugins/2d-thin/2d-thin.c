@@ -132,14 +132,17 @@ static int thin_run(const nof_host *h, nof_stage *st, nof_mesh *m)
             break;
         h->log(st, NOF_LOG_INFO,
                "2d-thin: thinlayer %d (%s | %s | %s): %ld points of %s|%s matched onto "
-               "%s|%s, %ld old points removed there (%ld input), %ld kept and partnered "
-               "(%ld re-placed, %ld inserted), largest geometry change %.3g um, thinnest %.3g um",
+               "%s|%s, %ld old points removed there (%ld input); %ld points that stay "
+               "partnered (%ld by re-placing a source point, %ld by inserting one, %ld by "
+               "re-placing the target point, %ld approximately); %ld source edges split "
+               "for the target's hglob; largest geometry change %.3g um, thinnest %.3g um",
                (int)k, region_name(h, m, blocks[k].region[0]), region_name(h, m, blocks[k].region[1]),
                region_name(h, m, blocks[k].region[2]), res.matched,
                region_name(h, m, blocks[k].region[0]), region_name(h, m, blocks[k].region[1]),
                region_name(h, m, blocks[k].region[1]), region_name(h, m, blocks[k].region[2]),
                res.removed, res.removed_input, res.partnered, res.replaced, res.inserted,
-               res.max_deviation, res.matched ? res.min_thickness : 0.0);
+               res.replaced_target, res.approximate, res.refined, res.max_deviation,
+               res.matched ? res.min_thickness : 0.0);
         thin_totals_add(&tot, &res);
     }
     nof_idx balance_points = 0;

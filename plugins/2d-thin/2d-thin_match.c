@@ -49,6 +49,13 @@ static double dist2d(const double *a, const double *b) { return hypot(b[0] - a[0
 
 /* ---- the work state of one block ---- */
 
+/* An image close to a target point that stays is made to coincide with it: */
+enum {
+    MOVE_NONE = 0,   /* the two coincide (or are accepted as approximate partners) */
+    MOVE_SOURCE = 1, /* the source point is re-placed onto the foot of the target point */
+    MOVE_TARGET = 2  /* the (non-input) target point is re-placed onto the image */
+};
+
 typedef struct image {
     double s;        /* arc-length parameter on the chain */
     double q[2];     /* the image point */
@@ -57,7 +64,7 @@ typedef struct image {
     int32_t chain;
     int32_t edge;    /* chain edge holding q */
     nof_idx at;      /* chain vertex position the image coincides with, or NOF_NONE */
-    int move;        /* re-place src onto move_to (then the image is that vertex) */
+    int move;        /* MOVE_*: how the image came to sit on vertex `at` */
     double move_to[2];
 } image;
 
@@ -443,6 +450,7 @@ typedef struct chain_plan {
     unsigned char *kept;
     double *dloc;            /* local thickness at covered positions */
     nof_idx *cover_edge;     /* a source edge covering it */
+    nof_idx *moved_by;       /* image that re-places the vertex (MOVE_TARGET), or NOF_NONE */
     nof_idx i0, i1;          /* images of this chain: b->img[i0 .. i1-1] */
     entry *list;
     nof_idx nlist;
@@ -485,9 +493,13 @@ static int make_list(const block *b, chain_plan *cp, int32_t c)
     return 0;
 }
 
-static const double *entry_xy(const block *b, int32_t c, const entry *e)
+static const double *entry_xy(const block *b, const chain_plan *cp, int32_t c, const entry *e)
 {
-    return e->pos != NOF_NONE ? b->m->xyz + 2 * b->cvert[b->voff[c] + e->pos] : b->img[e->img].q;
+    if (e->pos == NOF_NONE)
+        return b->img[e->img].q;
+    if (cp->moved_by[e->pos] != NOF_NONE)
+        return b->img[cp->moved_by[e->pos]].q;
+    return b->m->xyz + 2 * b->cvert[b->voff[c] + e->pos];
 }
 
 /* Distance of the removed chain vertex at pos from the new face: the new edge between
@@ -506,13 +518,13 @@ static double removal_deviation(const block *b, const chain_plan *cp, int32_t c,
     if (hi == cp->nlist)
         hi = 0;
     return point_segment_distance(b->m->xyz + 2 * b->cvert[b->voff[c] + pos],
-                                  entry_xy(b, c, &cp->list[lo]), entry_xy(b, c, &cp->list[hi]));
+                                  entry_xy(b, cp, c, &cp->list[lo]), entry_xy(b, cp, c, &cp->list[hi]));
 }
 
 /* Re-placing source point src onto the foot of target point x: allowed when src is not an
  * input vertex, the foot lies on one of its two source edges strictly away from the far
  * end, and src sits on a straight run (moving it changes nothing beyond rounding). */
-static int replace_target(const block *b, nof_idx src, const double *x, double limit,
+static int replace_source(const block *b, nof_idx src, const double *x, double limit,
                           double to[2])
 {
     const nof_mesh *m = b->m;
@@ -547,8 +559,22 @@ static int replace_target(const block *b, nof_idx src, const double *x, double l
     return best < HUGE_VAL;
 }
 
+/* May the target point at chain position pos be re-placed along its own straight run?
+ * Not an input vertex, only two edges (both of the target), and straight up to `limit`. */
+static int target_movable(const block *b, int32_t c, nof_idx pos, double limit)
+{
+    const nof_mesh *m = b->m;
+    const nof_idx k0 = b->voff[c], ne = chain_edges(b, c), v = b->cvert[k0 + pos];
+    if ((m->pflags[v] & NOF_PF_INPUT) || b->g.ninc[v] != 2 || target_degree(b, v) != 2)
+        return 0;
+    if (!b->closed[c] && (pos == 0 || pos == ne))
+        return 0;
+    const nof_idx prev = b->cvert[k0 + (pos > 0 ? pos - 1 : ne - 1)], next = b->cvert[k0 + pos + 1];
+    return point_segment_distance(m->xyz + 2 * v, m->xyz + 2 * prev, m->xyz + 2 * next) <= limit;
+}
+
 /* Decides the plan of chain c; iterates until no removal breaks the deviation limits. */
-static void plan_chain(block *b, chain_plan *cp, int32_t c, int move_input, thin_block_result *res)
+static void plan_chain(block *b, chain_plan *cp, int32_t c, int move_input)
 {
     const nof_mesh *m = b->m;
     const nof_idx k0 = b->voff[c], ne = chain_edges(b, c);
@@ -562,10 +588,14 @@ static void plan_chain(block *b, chain_plan *cp, int32_t c, int move_input, thin
     }
     for (int changed = 1; changed;) {
         changed = 0;
-        /* images onto kept vertices close to them */
+        /* images onto kept vertices close to them: re-place the source point, else the
+         * target point, else (very close) accept the two as approximate partners, so that
+         * no sliver edge forces the balancing to refine around it */
+        for (nof_idx pos = 0; pos < cp->nv; pos++)
+            cp->moved_by[pos] = NOF_NONE;
         for (nof_idx i = cp->i0; i < cp->i1; i++) {
             image *im = &b->img[i];
-            im->move = 0;
+            im->move = MOVE_NONE;
             nof_idx cand[2] = {im->edge, im->edge + 1};
             if (im->at != NOF_NONE) {
                 cand[0] = cand[1] = im->at;
@@ -588,12 +618,17 @@ static void plan_chain(block *b, chain_plan *cp, int32_t c, int move_input, thin
                     im->at = pos;
                     break;
                 }
-                if (dv <= 0.3 * gap &&
-                    replace_target(b, im->src, xv, deviation_limit(b, im->d), im->move_to)) {
-                    im->at = pos;
-                    im->move = 1;
-                    break;
-                }
+                if (!(dv <= 0.3 * gap))
+                    continue;
+                const double limit = deviation_limit(b, im->d);
+                if (replace_source(b, im->src, xv, limit, im->move_to))
+                    im->move = MOVE_SOURCE;
+                else if (target_movable(b, c, pos, limit))
+                    im->move = MOVE_TARGET;
+                else if (!(dv <= 0.15 * gap))
+                    continue;
+                im->at = pos;
+                break;
             }
         }
         /* one image per vertex: a later one on the same vertex stays where it is */
@@ -603,10 +638,12 @@ static void plan_chain(block *b, chain_plan *cp, int32_t c, int move_input, thin
                 continue;
             if (b->img[i].at == last_at) {
                 b->img[i].at = NOF_NONE;
-                b->img[i].move = 0;
+                b->img[i].move = MOVE_NONE;
                 continue;
             }
             last_at = b->img[i].at;
+            if (b->img[i].move == MOVE_TARGET)
+                cp->moved_by[last_at] = i;
         }
         make_list(b, cp, c);
         /* removed vertices: distance to the new face */
@@ -621,7 +658,6 @@ static void plan_chain(block *b, chain_plan *cp, int32_t c, int move_input, thin
             }
         }
     }
-    (void)res;
 }
 
 static void free_plan(chain_plan *cp)
@@ -630,6 +666,7 @@ static void free_plan(chain_plan *cp)
     free(cp->kept);
     free(cp->dloc);
     free(cp->cover_edge);
+    free(cp->moved_by);
     free(cp->list);
 }
 
@@ -644,7 +681,8 @@ static int init_plan(block *b, chain_plan *cp, int32_t c)
     cp->kept = calloc(nv, 1);
     cp->dloc = calloc(nv, sizeof *cp->dloc);
     cp->cover_edge = malloc(nv * sizeof *cp->cover_edge);
-    if (!cp->covered || !cp->kept || !cp->dloc || !cp->cover_edge)
+    cp->moved_by = malloc(nv * sizeof *cp->moved_by);
+    if (!cp->covered || !cp->kept || !cp->dloc || !cp->cover_edge || !cp->moved_by)
         return block_nomem(b);
     cp->i0 = 0;
     while (cp->i0 < b->nimg && b->img[cp->i0].chain < c)
@@ -749,7 +787,6 @@ static int insert_partners(block *b, chain_plan *plans, thin_block_result *res)
                 ts[n++] = ts[a];
         rc = boundary_grid_split_many(&b->g, f[i].j, n + 1, ts, NULL);
         res->inserted += n;
-        res->partnered += n;
     }
     free(f);
     return rc;
@@ -814,13 +851,24 @@ static int rebuild_chains(block *b, chain_plan *plans, thin_block_result *res)
         free(dead_ent);
         return block_nomem(b);
     }
-    /* re-placed source points move first (their images are target vertices) */
-    for (nof_idx i = 0; i < b->nimg; i++)
-        if (b->img[i].move) {
-            m->xyz[2 * b->img[i].src] = b->img[i].move_to[0];
-            m->xyz[2 * b->img[i].src + 1] = b->img[i].move_to[1];
-            res->replaced++;
-            res->partnered++;
+    /* re-placed points move first: then every image sitting on a vertex coincides */
+    for (int32_t c = 0; c < b->nchains; c++)
+        for (nof_idx i = plans[c].i0; i < plans[c].i1; i++) {
+            const image *im = &b->img[i];
+            if (im->at == NOF_NONE)
+                continue;
+            const nof_idx v = b->cvert[b->voff[c] + im->at];
+            if (im->move == MOVE_SOURCE) {
+                m->xyz[2 * im->src] = im->move_to[0];
+                m->xyz[2 * im->src + 1] = im->move_to[1];
+                res->replaced++;
+            } else if (im->move == MOVE_TARGET) {
+                m->xyz[2 * v] = im->q[0];
+                m->xyz[2 * v + 1] = im->q[1];
+                res->replaced_target++;
+            } else if (dist2d(m->xyz + 2 * v, im->q) > 1e-9 * b->tl->thickness) {
+                res->approximate++;
+            }
         }
     for (int32_t c = 0; c < b->nchains && rc == 0; c++) {
         chain_plan *cp = &plans[c];
@@ -927,7 +975,7 @@ int thin_match_block(const nof_host *h, nof_stage *st, nof_mesh *m, const nof_th
         rc = block_nomem(&b);
     for (int32_t c = 0; rc == 0 && c < b.nchains; c++)
         if ((rc = init_plan(&b, &plans[c], c)) == 0)
-            plan_chain(&b, &plans[c], c, move_input, res);
+            plan_chain(&b, &plans[c], c, move_input);
     if (rc == 0)
         rc = insert_partners(&b, plans, res);
     if (rc == 0) {
@@ -935,6 +983,7 @@ int thin_match_block(const nof_host *h, nof_stage *st, nof_mesh *m, const nof_th
         for (nof_idx i = 0; i < b.nimg; i++)
             res->min_thickness = fmin(res->min_thickness, b.img[i].d);
         rc = rebuild_chains(&b, plans, res);
+        res->partnered = res->replaced + res->inserted + res->replaced_target + res->approximate;
     }
     for (int32_t c = 0; plans && c < b.nchains; c++)
         free_plan(&plans[c]);

@@ -10,9 +10,11 @@ typedef struct thin_block_result {
     long matched;        /* points of A|B whose mirror image is now a point of B|C */
     long removed;        /* old points of B|C removed */
     long removed_input;  /* ... of which input vertices (geometry change) */
-    long partnered;      /* points of B|C that stayed and got a partner on A|B */
-    long replaced;       /* ... by re-placing a non-input point of A|B */
+    long partnered;      /* points of B|C that stayed and got a partner on A|B ... */
+    long replaced;       /* ... by re-placing a non-input point of A|B onto its foot */
     long inserted;       /* ... by inserting its mirror image on A|B */
+    long replaced_target;/* non-input points of B|C re-placed onto a close image */
+    long approximate;    /* images accepted as partners of a close point that must stay */
     long refined;        /* A|B edges split so that their images respect B|C's hglob */
     double max_deviation;/* um: largest distance of a removed point from the new face */
     double min_thickness;/* um: thinnest matched spot */
