@@ -2,7 +2,9 @@
  * sizing: 2d-boundary and 2d-refine-curvature (loaded from the build tree), then 2d-thin.
  * Every grid point of the silicon|oxide face where the faces are parallel has a partner
  * across the 5 nm oxide, the faces moved by no more than deviationdist, and the grid is
- * still a valid PSLG within hglob and balanced. */
+ * still a valid PSLG within hglob and balanced.  The same general checks run on every
+ * shared 2D geometry whose sidecar has thinlayer blocks. */
+#include <dirent.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -114,10 +116,94 @@ static void test_thin_oxide(void **state)
     nof_mesh_free(m);
 }
 
+/* Marker of the interface between regions x and y (-1 when none). */
+static int pair_marker(const nof_mesh *m, int32_t x, int32_t y)
+{
+    for (nof_idx j = 0; j < m->nb; j++)
+        if ((m->bregion[2 * j] == x && m->bregion[2 * j + 1] == y) ||
+            (m->bregion[2 * j] == y && m->bregion[2 * j + 1] == x))
+            return m->bmarker[j];
+    return -1;
+}
+
+static void check_geometry(const char *path)
+{
+    nof_mesh *m = NULL;
+    cJSON *suggested = NULL;
+    nof_error err = {0};
+    assert_int_equal(nof_read_geometry(path, &m, &suggested, &err), 0);
+    if (m->dim != 2 || !suggested || !cJSON_GetObjectItem(suggested, "thinlayer")) {
+        cJSON_Delete(suggested);
+        nof_mesh_free(m);
+        return;
+    }
+    assert_int_equal(nof_prepare_geometry(m, &err), 0);
+    char *sizing = cJSON_PrintUnformatted(suggested);
+    char msg[1024];
+    assert_int_equal(support_run(support_load_plugin("2d-boundary"), NULL, sizing, m, msg, sizeof msg), 0);
+    assert_int_equal(support_run(support_load_plugin("2d-refine-curvature"), NULL, sizing, m, msg, sizeof msg), 0);
+    nof_mesh *grid = nof_mesh_clone(m);
+    nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
+    assert_non_null(st);
+    const nof_host *h = nof_host_get();
+    assert_int_equal(nof_plugin_entry()->run(h, st, m), 0);
+    nof_global_sizing gs;
+    h->sizing_global(st, &gs);
+    double worst_move = 0, worst_limit = 0;
+    for (int32_t k = 0; k < gs.nthinlayers; k++) {
+        nof_thinlayer tl;
+        assert_int_equal(h->sizing_thinlayer(st, k, &tl), 0);
+        const int faces[2] = {pair_marker(grid, tl.region[0], tl.region[1]),
+                              pair_marker(grid, tl.region[1], tl.region[2])};
+        for (int f = 0; f < 2; f++) {
+            assert_true(faces[f] >= 0);
+            const double moved = fmax(support_face_distance(grid, m, faces[f]),
+                                      support_face_distance(m, grid, faces[f]));
+            assert_true(moved <= tl.deviationdist);
+            worst_move = fmax(worst_move, moved);
+        }
+        worst_limit = fmax(worst_limit, tl.deviationdist);
+    }
+    const double ratio = support_max_neighbour_ratio(m);
+    printf("%s: matched %.0f, faces moved %.3g um (limit %.3g), %.0f points for re-balancing, "
+           "neighbour ratio %.4f\n",
+           strrchr(path, '/') ? strrchr(path, '/') + 1 : path, nof_stage_figure(st, "matched"),
+           worst_move, worst_limit, nof_stage_figure(st, "balance_points"), ratio);
+    if (gs.balance)
+        assert_true(ratio <= 2 * (1 + 1e-12));
+    assert_int_equal(support_pslg_conflicts(m), 0);
+    nof_stage_destroy(st);
+    cJSON_free(sizing);
+    cJSON_Delete(suggested);
+    nof_mesh_free(grid);
+    nof_mesh_free(m);
+}
+
+static void test_every_thinlayer_geometry(void **state)
+{
+    (void)state;
+    const char *dir = getenv("NOF_GEOMETRY_DIR");
+    dir = dir && *dir ? dir : "../shared/geometry";
+    struct dirent **names = NULL;
+    const int n = scandir(dir, &names, NULL, alphasort);
+    assert_true(n > 0);
+    for (int i = 0; i < n; i++) {
+        const size_t l = strlen(names[i]->d_name);
+        if (l > 5 && strcmp(names[i]->d_name + l - 5, ".poly") == 0) {
+            char path[4096];
+            snprintf(path, sizeof path, "%s/%s", dir, names[i]->d_name);
+            check_geometry(path);
+        }
+        free(names[i]);
+    }
+    free(names);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_thin_oxide),
+        cmocka_unit_test(test_every_thinlayer_geometry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
