@@ -711,7 +711,7 @@ int chk_validity(chk_ctx *c)
     int measure_ok = r->measure_exact &&
                      (isnan(r->geometry_measure) ||
                       fabs(r->measure - r->geometry_measure) <= r->measure_tolerance);
-    r->valid = r->inverted == 0 && r->degenerate == 0 && r->bad_cells == 0 &&
+    r->valid = c->nt > 0 && r->inverted == 0 && r->degenerate == 0 && r->bad_cells == 0 &&
                r->nonmanifold_facets == 0 && r->folded_facets == 0 &&
                r->duplicate_points == 0 && r->boundary_crossings == 0 &&
                r->boundary_open_edges == 0 && r->misnested_loops == 0 && measure_ok;

@@ -248,6 +248,31 @@ static void test_duplicate_and_nonmanifold(void **state)
     nof_mesh_free(m);
 }
 
+static void test_pinched_and_empty(void **state)
+{
+    (void)state;
+    /* two triangles touching at one vertex: valid, one pinched vertex, two loops */
+    double x[] = {0, 0, 1, 0, 0.5, 1, 1.5, 1, 1, 2, 2, 2, 2, 1.2};
+    nof_idx e[] = {0, 1, 2, 2, 3, 4};
+    nof_mesh *m = make_mesh(2, x, 7, e, 2, NULL);
+    nof_check_report r;
+    run(m, NULL, &r);
+    assert_int_equal(r.pinched_vertices, 1);
+    assert_int_equal(r.boundary_loops, 2);
+    assert_int_equal(r.misnested_loops, 0);
+    assert_int_equal(r.valid, 1);
+    assert_int_equal(r.used_points, 5);
+    nof_check_report_free(&r);
+    nof_mesh_free(m);
+    /* no elements: nothing is proven */
+    m = make_mesh(3, x, 2, NULL, 0, NULL);
+    run(m, NULL, &r);
+    assert_int_equal(r.valid, 0);
+    assert_int_equal(r.bmcdt, 0);
+    nof_check_report_free(&r);
+    nof_mesh_free(m);
+}
+
 static void test_ring_with_hole(void **state)
 {
     (void)state;
@@ -800,6 +825,7 @@ int main(void)
         cmocka_unit_test(test_inverted_and_degenerate),
         cmocka_unit_test(test_overlaps_are_invalid),
         cmocka_unit_test(test_duplicate_and_nonmanifold),
+        cmocka_unit_test(test_pinched_and_empty),
         cmocka_unit_test(test_ring_with_hole),
         cmocka_unit_test(test_conformity_to_geometry),
         cmocka_unit_test(test_explicit_entity_not_in_mesh),
