@@ -132,6 +132,11 @@ static int count_crossings(chk_ctx *c, const nof_idx *he, int64_t nh)
     double ext = fmax(hi[0] - lo[0], hi[1] - lo[1]);
     if (!(cell > 0.0))
         cell = ext > 0.0 ? ext : 1.0;
+    /* at most about 4 cells per edge: a few long edges must not make a huge grid */
+    double cells = ((hi[0] - lo[0]) / cell + 1.0) * ((hi[1] - lo[1]) / cell + 1.0);
+    double cap = fmax(4.0 * (double)nh, 1024.0);
+    if (cells > cap)
+        cell *= sqrt(cells / cap);
     int64_t n[2];
     for (int k = 0; k < 2; k++) {
         double nk = floor((hi[k] - lo[k]) / cell) + 1.0;
