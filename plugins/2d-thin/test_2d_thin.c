@@ -238,6 +238,88 @@ static void test_thick_layer_untouched(void **state)
     nof_mesh_free(m);
 }
 
+/* A closed thin layer: a ring of width w around a disc (regions: outside square "lower",
+ * ring "layer", disc "upper"), its two circles sampled with n_out and n_in vertices. */
+static nof_mesh *ring(double r_in, double w, int n_out, int n_in, double phase)
+{
+    double xy[300][2];
+    int seg[300][5], np = 0, nseg = 0;
+    const double sq[4][2] = {{-2, -2}, {2, -2}, {2, 2}, {-2, 2}};
+    for (int i = 0; i < 4; i++) {
+        xy[np][0] = sq[i][0];
+        xy[np++][1] = sq[i][1];
+    }
+    for (int i = 0; i < 4; i++) {
+        const int sg[5] = {i, (i + 1) % 4, M_BOTTOM, R_LOWER, NOF_NONE};
+        memcpy(seg[nseg++], sg, sizeof sg);
+    }
+    const int o0 = np;
+    for (int i = 0; i < n_out; i++) { /* counter-clockwise: the ring is on the left */
+        const double a = 2 * M_PI * i / n_out;
+        xy[np][0] = (r_in + w) * cos(a);
+        xy[np++][1] = (r_in + w) * sin(a);
+    }
+    for (int i = 0; i < n_out; i++) {
+        const int sg[5] = {o0 + i, o0 + (i + 1) % n_out, M_SOURCE, R_LAYER, R_LOWER};
+        memcpy(seg[nseg++], sg, sizeof sg);
+    }
+    const int i0 = np;
+    for (int i = 0; i < n_in; i++) {
+        const double a = 2 * M_PI * (i + phase) / n_in;
+        xy[np][0] = r_in * cos(a);
+        xy[np++][1] = r_in * sin(a);
+    }
+    for (int i = 0; i < n_in; i++) {
+        const int sg[5] = {i0 + i, i0 + (i + 1) % n_in, M_TARGET, R_UPPER, R_LAYER};
+        memcpy(seg[nseg++], sg, sizeof sg);
+    }
+    nof_mesh *m = support_pslg(np, (const double(*)[2])xy, nseg, (const int(*)[5])seg);
+    assert_non_null(m);
+    assert_int_equal(nof_mesh_add_region(m, R_LOWER, "lower", "Silicon"), 0);
+    assert_int_equal(nof_mesh_add_region(m, R_LAYER, "layer", "Oxide"), 0);
+    assert_int_equal(nof_mesh_add_region(m, R_UPPER, "upper", "PolySilicon"), 0);
+    assert_int_equal(nof_mesh_add_boundary_info(m, M_SOURCE, "source_face", NOF_BK_INTERFACE), 0);
+    assert_int_equal(nof_mesh_add_boundary_info(m, M_TARGET, "target_face", NOF_BK_INTERFACE), 0);
+    assert_int_equal(nof_mesh_add_boundary_info(m, M_BOTTOM, "bottom", NOF_BK_ARTIFICIAL), 0);
+    return m;
+}
+
+static void test_closed_ring(void **state)
+{
+    (void)state;
+    nof_mesh *m = ring(0.5, 0.004, 80, 57, 0.37);
+    const char *sizing =
+        "{\"global\": {\"hglob\": 0.02}, \"thinlayer\": [{\"regions\": [\"lower\", \"layer\", "
+        "\"upper\"], \"thickness\": 0.01, \"deviationdist\": 0.001, \"deviationportion\": 0.2, "
+        "\"angle\": 10}]}";
+    discretise(m, sizing);
+    nof_mesh *before = nof_mesh_clone(m);
+    assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, -3, 3, 0.01, NULL) > 1e-3);
+    char msg[1024];
+    assert_int_equal(support_run(nof_plugin_entry(), NULL, sizing, m, msg, sizeof msg), 0);
+    assert_int_equal(support_pslg_conflicts(m), 0);
+    assert_int_equal(support_grid_consistent(before, m), 0);
+    /* all the way round, the seam included */
+    long n = 0;
+    assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, -3, 3, 0.01, &n) < 1e-4);
+    assert_int_equal(n, count_marker_points(m, M_SOURCE));
+    assert_int_equal(count_marker_points(m, M_SOURCE), count_marker_points(m, M_TARGET));
+    assert_true(support_face_distance(before, m, M_TARGET) <= 0.001);
+    assert_true(support_face_distance(m, before, M_TARGET) <= 0.001);
+    assert_true(support_face_distance(m, before, M_SOURCE) < 1e-12);
+    assert_true(support_max_neighbour_ratio(m) <= 2 * (1 + 1e-12));
+    /* the target is still one closed loop: every target point has two target edges */
+    int *deg = calloc((size_t)m->np, sizeof *deg);
+    for (nof_idx j = 0; j < m->nb; j++)
+        if (m->bmarker[j] == M_TARGET)
+            deg[m->bverts[2 * j]]++, deg[m->bverts[2 * j + 1]]++;
+    for (nof_idx p = 0; p < m->np; p++)
+        assert_true(deg[p] == 0 || deg[p] == 2);
+    free(deg);
+    nof_mesh_free(before);
+    nof_mesh_free(m);
+}
+
 static void test_refusals(void **state)
 {
     (void)state;
@@ -347,6 +429,7 @@ int main(void)
         cmocka_unit_test(test_concentric_arcs),
         cmocka_unit_test(test_deviation_limit_keeps_bends),
         cmocka_unit_test(test_thick_layer_untouched),
+        cmocka_unit_test(test_closed_ring),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_random_layers),
     };
