@@ -146,31 +146,39 @@ static int thin_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         thin_totals_add(&tot, &res);
     }
     nof_idx balance_points = 0;
-    if (rc == 0 && balance) {
+    double over = 0, ratio = 1;
+    if (rc == 0) { /* re-balance, and measure the grid for the log either way */
         boundary_grid g;
         const nof_idx np0 = m->np;
         rc = boundary_grid_init(&g, h, st, m, max_points);
         if (rc == 0)
             rc = boundary_grid_load_hglob(&g, "2d-thin");
-        if (rc == 0)
+        if (rc == 0 && balance)
             rc = boundary_grid_balance(&g);
         if (rc == 0)
             rc = boundary_grid_finish(&g);
+        if (rc == 0)
+            boundary_grid_stats(&g, &over, &ratio);
         balance_points = m->np - np0;
         boundary_grid_free(&g);
     }
     if (rc == 0) {
         h->log(st, NOF_LOG_INFO,
                "2d-thin: %d -> %d boundary edges, %d -> %d points; %ld matched, largest "
-               "geometry change %.3g um; %d points added by re-balancing%s",
+               "geometry change %.3g um; %d points added by re-balancing%s; longest edge / "
+               "hglob %.4g, largest neighbour ratio %.4g",
                (int)edges_before, (int)m->nb, (int)points_before, (int)m->np, tot.matched,
-               tot.max_deviation, (int)balance_points, balance ? "" : " (balance off)");
+               tot.max_deviation, (int)balance_points, balance ? "" : " (balance off)", over,
+               ratio);
         h->report(st, "matched", (double)tot.matched);
         h->report(st, "removed", (double)tot.removed);
         h->report(st, "partnered", (double)tot.partnered);
         h->report(st, "max_deviation", tot.max_deviation);
         h->report(st, "balance_points", (double)balance_points);
+        h->report(st, "edges_before", edges_before);
         h->report(st, "edges_after", m->nb);
+        h->report(st, "max_edge_over_hglob", over);
+        h->report(st, "max_neighbour_ratio", ratio);
     }
     free(blocks);
     return rc;
