@@ -34,7 +34,7 @@ if [ -n "${VALGRIND:-}" ]; then
     export NOF_TEST_QUICK=1
 fi
 for t in $(find "$BUILD/tests/unit" "$BUILD/tests/plugins" -type f -perm -u+x 2>/dev/null | sort); do
-    run_one "unit/$(basename "$t")" $vg "$t"
+    run_one "unit/${t#"$BUILD"/tests/}" $vg "$t"
 done
 if [ "${1:-all}" = all ]; then
     for s in $(ls tests/*/*.sh 2>/dev/null | grep -v -e '^tests/tools/' -e '^tests/bench/' | sort); do
