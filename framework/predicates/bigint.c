@@ -1,11 +1,14 @@
 /* Sign-magnitude integers, schoolbook multiplication: numbers here are small (a few
- * limbs for ordinary coordinates) and the stage is rare, so simplicity wins. */
+ * limbs for ordinary coordinates) and the stage is rare, so simplicity wins.  The
+ * 64x64 -> 128-bit limb product uses the GCC/Clang unsigned __int128. */
 #include "predicates/bigint.h"
 
 #include <assert.h>
 #include <float.h>
 #include <math.h>
 #include <string.h>
+
+__extension__ typedef unsigned __int128 u128;
 
 static uint64_t double_bits(double x)
 {
@@ -68,17 +71,14 @@ void pred_big_from_double(pred_big *r, double x, int lsb)
     mant >>= tz;
     exp += tz;
     int shift = exp - lsb;
-    assert(shift >= 0 && shift / 32 + 3 <= PRED_BIG_LIMBS);
-    int word = shift / 32, bit = shift % 32;
+    assert(shift >= 0 && shift / 64 + 2 <= PRED_BIG_LIMBS);
+    int word = shift / 64, bit = shift % 64;
     for (int k = 0; k < word; k++)
         r->limb[k] = 0;
-    /* mant << bit spans at most 85 bits: three limbs */
-    uint64_t lo = mant << bit;
-    uint64_t hi = bit ? mant >> (64 - bit) : 0;
-    r->limb[word] = (uint32_t)lo;
-    r->limb[word + 1] = (uint32_t)(lo >> 32);
-    r->limb[word + 2] = (uint32_t)hi;
-    r->len = word + 3;
+    /* mant << bit spans at most 116 bits: two limbs */
+    r->limb[word] = mant << bit;
+    r->limb[word + 1] = bit ? mant >> (64 - bit) : 0;
+    r->len = word + 2;
     r->neg = x < 0.0;
     trim(r);
 }
@@ -101,15 +101,15 @@ static void mag_add(pred_big *r, const pred_big *a, const pred_big *b)
     uint64_t carry = 0;
     assert(n + 1 <= PRED_BIG_LIMBS);
     for (int k = 0; k < n; k++) {
-        uint64_t s = carry;
-        if (k < alen)
-            s += a->limb[k];
-        if (k < blen)
-            s += b->limb[k];
-        r->limb[k] = (uint32_t)s;
-        carry = s >> 32;
+        uint64_t x = k < alen ? a->limb[k] : 0, y = k < blen ? b->limb[k] : 0;
+        uint64_t s = x + carry;
+        uint64_t c = s < carry;
+        s += y;
+        c += s < y;
+        r->limb[k] = s;
+        carry = c;
     }
-    r->limb[n] = (uint32_t)carry;
+    r->limb[n] = carry;
     r->len = n + 1;
 }
 
@@ -119,10 +119,12 @@ static void mag_sub(pred_big *r, const pred_big *a, const pred_big *b)
     int alen = a->len, blen = b->len;
     uint64_t borrow = 0;
     for (int k = 0; k < alen; k++) {
-        uint64_t sub = borrow + (k < blen ? b->limb[k] : 0);
-        uint64_t av = a->limb[k];
-        r->limb[k] = (uint32_t)(av - sub);
-        borrow = av < sub;
+        uint64_t av = a->limb[k], bv = k < blen ? b->limb[k] : 0;
+        uint64_t d = av - bv;
+        uint64_t nb = av < bv;
+        r->limb[k] = d - borrow;
+        nb += d < borrow;
+        borrow = nb;
     }
     r->len = alen;
 }
@@ -168,11 +170,11 @@ void pred_big_mul(pred_big *r, const pred_big *a, const pred_big *b)
     for (int i = 0; i < a->len; i++) {
         uint64_t carry = 0, ai = a->limb[i];
         for (int j = 0; j < b->len; j++) {
-            uint64_t t = ai * b->limb[j] + r->limb[i + j] + carry;
-            r->limb[i + j] = (uint32_t)t;
-            carry = t >> 32;
+            u128 t = (u128)ai * b->limb[j] + r->limb[i + j] + carry;
+            r->limb[i + j] = (uint64_t)t;
+            carry = (uint64_t)(t >> 64);
         }
-        r->limb[i + b->len] = (uint32_t)carry;
+        r->limb[i + b->len] = carry;
     }
     r->len = n;
     r->neg = a->neg != b->neg;
@@ -208,11 +210,11 @@ double pred_big_approx(const pred_big *a, long exp2)
 {
     if (a->len == 0)
         return 0.0;
-    /* the top two limbs carry >= 33 significant bits: plenty for an approximation */
+    /* the top two limbs carry >= 65 significant bits: plenty for an approximation */
     int k = a->len - 1;
     double top = (double)a->limb[k];
     if (k > 0)
-        top = top * 4294967296.0 + (double)a->limb[k - 1];
-    long e = exp2 + 32L * (k > 0 ? k - 1 : 0);
+        top = top * 0x1p64 + (double)a->limb[k - 1];
+    long e = exp2 + 64L * (k > 0 ? k - 1 : 0);
     return pred_ldexp_keep_sign(a->neg ? -top : top, e);
 }

@@ -7,13 +7,13 @@
 
 #include <stdint.h>
 
-/* 32-bit limbs: degree 6 in differences of 2099-bit integers, plus carries. */
-#define PRED_BIG_LIMBS 400
+/* 64-bit limbs: degree 6 in differences of 2099-bit integers, plus carries. */
+#define PRED_BIG_LIMBS 200
 
 typedef struct pred_big {
     int len;  /* limbs in use; 0 for zero; limb[len - 1] != 0 */
     int neg;  /* 1 when negative (never for zero) */
-    uint32_t limb[PRED_BIG_LIMBS];
+    uint64_t limb[PRED_BIG_LIMBS];
 } pred_big;
 
 /* Exponent of the lowest set bit of a finite non-zero double: x is an odd integer times

@@ -1,13 +1,14 @@
 /* Exact geometric predicates: a floating-point filter with a proven error bound, then
  * adaptive expansion arithmetic, then exact integer arithmetic (docs/predicates.md).
  *
- * Stage A (filter): the determinant in doubles; its error is below
- *     errA * permanent + ETA * (1 + amplification)
- * where errA is the published relative bound (Shewchuk 1997) or one derived here by
- * counting roundings, times (1 + 2^-30) slack, and the second term covers products that
- * underflow (each loses at most 2^-1075 absolutely, magnified by the factors it is later
- * multiplied with; `amplification` bounds those factors).  Overflow gives inf or NaN,
- * which never passes the comparison.
+ * Stage A (filter): the determinant in doubles, accepted when
+ *     |det| > errA * permanent   and   |det| > 2^-1000 * (1 + amplification)
+ * errA is the published relative bound (Shewchuk 1997) or one derived here by counting
+ * roundings, times (1 + 2^-30).  Products that underflow lose up to 2^-1075 each, later
+ * multiplied by factors that `amplification` bounds; the second test makes those losses
+ * (at most 2^20 of them) smaller than 2^-55 |det|, which the 2^-30 slack covers.  Both
+ * tests stay in normal-range arithmetic (subnormal operands are slow).  Overflow gives
+ * inf or NaN, which never passes.
  * Stage B/C (expansions): valid when every coordinate is a multiple of 2^lsb and below
  * 2^(top+1) with degree*lsb >= -950 and degree*(top+2) <= 960: then every product error
  * term is representable and nothing overflows.  Coordinates are scaled by a power of two
@@ -24,11 +25,11 @@
 #include "predicates/expansion.h"
 
 #define EPS 0x1p-53
-/* Absorbs the underflow terms in the relative part of the filter bound. */
+/* Absorbs the underflow losses in the relative filter bound (see the top). */
 #define SLACK (1.0 + 0x1p-30)
-/* Absolute filter slack per unit of amplification: 2^35 times the largest error of an
- * underflowing product; the term counts stay far below 2^35. */
-#define ETA 0x1p-1040
+/* The filter's floor per unit of amplification: 2^75 times the largest loss of one
+ * underflowing product. */
+#define UNDERFLOW_FLOOR 0x1p-1000
 
 #define RESULT_ERR ((3.0 + 8.0 * EPS) * EPS)
 
@@ -62,6 +63,13 @@ static inline double max2(double a, double b)
 static inline int passes(double det, double bound)
 {
     return det > bound || -det > bound;
+}
+
+/* Stage A's acceptance test (see the top of the file). */
+static inline int filter_passes(double det, double relative_bound, double amplification)
+{
+    double a = fabs(det);
+    return a > relative_bound && a > UNDERFLOW_FLOOR * (1.0 + amplification);
 }
 
 /* ---- input range, scaling ------------------------------------------------------------ */
@@ -222,7 +230,7 @@ double nof_orient2d(const double *a, const double *b, const double *c)
         (detleft == 0.0 && (detright > 0.0 || detright < 0.0)))
         return det;
     double permanent = fabs(detleft) + fabs(detright);
-    if (passes(det, O2D_ERR_A * permanent + ETA))
+    if (filter_passes(det, O2D_ERR_A * permanent, 0.0))
         return det;
     return orient2d_exact(a, b, c);
 }
@@ -359,7 +367,7 @@ double nof_incircle(const double *a, const double *b, const double *c, const dou
 {
     double permanent, amp;
     double det = incircle_approx(a, b, c, d, &permanent, &amp);
-    if (passes(det, ICC_ERR_A * permanent + ETA * (1.0 + amp)))
+    if (filter_passes(det, ICC_ERR_A * permanent, amp))
         return det;
     return incircle_exact(a, b, c, d);
 }
@@ -454,7 +462,7 @@ double nof_orient3d(const double *a, const double *b, const double *c, const dou
 {
     double permanent, amp;
     double det = orient3d_approx(a, b, c, d, &permanent, &amp);
-    if (passes(det, O3D_ERR_A * permanent + ETA * (1.0 + amp)))
+    if (filter_passes(det, O3D_ERR_A * permanent, amp))
         return det;
     return orient3d_exact(a, b, c, d);
 }
@@ -592,7 +600,7 @@ double nof_insphere(const double *a, const double *b, const double *c, const dou
 {
     double permanent, amp;
     double det = insphere_approx(a, b, c, d, e, &permanent, &amp);
-    if (passes(det, ISP_ERR_A * permanent + ETA * (1.0 + amp)))
+    if (filter_passes(det, ISP_ERR_A * permanent, amp))
         return det;
     return insphere_exact(a, b, c, d, e);
 }
@@ -653,7 +661,7 @@ double nof_in_diametral(int dim, const double *a, const double *b, const double 
         det -= t;
         permanent += fabs(t);
     }
-    if (passes(det, DIAM_ERR_A * permanent + ETA))
+    if (filter_passes(det, DIAM_ERR_A * permanent, 0.0))
         return det;
     return diametral_exact(dim, a, b, q);
 }
@@ -760,7 +768,7 @@ double nof_in_equatorial(const double *a, const double *b, const double *c, cons
 {
     double permanent, amp;
     double det = equatorial_approx(a, b, c, q, &permanent, &amp);
-    if (passes(det, EQU_ERR_A * permanent + ETA * (1.0 + amp)))
+    if (filter_passes(det, EQU_ERR_A * permanent, amp))
         return det;
     return equatorial_exact(a, b, c, q);
 }

@@ -352,6 +352,16 @@ static void gen_near(enum shape shape, int dim, int npts, double *p)
     double e1[3], e2[3], t[3];
     random_unit_vector(dim, e1);
     random_unit_vector(dim, e2);
+    if (dim == 3) { /* e2 orthonormal to e1: circles in the plane are true circles */
+        double dot = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2], n = 0;
+        for (int j = 0; j < 3; j++) {
+            e2[j] -= dot * e1[j];
+            n += e2[j] * e2[j];
+        }
+        n = sqrt(n) + 1e-300;
+        for (int j = 0; j < 3; j++)
+            e2[j] /= n;
+    }
     for (int k = 0; k < npts; k++) {
         double *q = p + k * dim;
         switch (shape) {
