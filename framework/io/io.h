@@ -33,12 +33,14 @@
  *
  * bregion: NOF_NONE on both sides of every entity; which regions lie left/right of a
  * segment is decided later (host / 2d-boundary) from the seeds.
- * 3D facets: every facet polygon (simple, planar, possibly non-convex and with collinear
- * vertices) is triangulated exactly by ear cutting in the plane of its dominant normal
- * axis into boundary triangles whose vertices are only the polygon's vertices
- * (bregion NOF_NONE on both sides, triangle orientation follows the polygon's order).
- * The polygons themselves are returned in *facets when facets != NULL, so a surface
- * mesher can re-triangulate each facet in its own plane.
+ * 3D facets are triangulated in the plane of their dominant normal axis into boundary
+ * triangles whose vertices are only the facet's vertices (bregion NOF_NONE on both sides,
+ * orientation that of the facet's first polygon): a facet of one simple polygon (planar,
+ * possibly non-convex, with collinear vertices) by exact ear cutting; a facet of several
+ * polygons, segments or with facet holes by the constrained Delaunay kernel (polygon
+ * edges locked, the outside and what a hole point reaches removed).  The facets
+ * themselves are returned in *facets when facets != NULL, so a surface mesher can
+ * re-triangulate each facet in its own plane.
  *
  * Validation (NOF_EPARSE for syntax, NOF_EGEOM for geometry): malformed lines, wrong
  * counts, ids out of range, NaN/inf coordinates, duplicate vertices (exact), zero-length
@@ -49,14 +51,18 @@
  * keys in the sidecar.
  */
 
-/* The facets of a 3D PLC, each one polygon in the order of the file. */
+/* The facets of a 3D PLC in the order of the file. */
 typedef struct nof_plc_facets {
     int32_t nfacets;
-    nof_idx *poly_off;   /* nfacets + 1 entries: facet f has vertices */
-    nof_idx *poly_verts; /*   poly_verts[poly_off[f] .. poly_off[f+1]-1] (mesh indices) */
+    nof_idx *facet_poly; /* nfacets + 1: facet f has polygons facet_poly[f] .. [f+1]-1 */
+    nof_idx *poly_off;   /* npolygons + 1: polygon p has the mesh vertices */
+    nof_idx *poly_verts; /*   poly_verts[poly_off[p] .. poly_off[p+1]-1] (1 = a point,
+                          *   2 = a segment inside the facet, >= 3 a closed polygon) */
     int32_t *marker;     /* facet marker */
+    nof_idx *hole_off;   /* nfacets + 1: facet f has the hole points */
+    double *hole_xyz;    /*   hole_xyz[3k .. 3k+2], k in hole_off[f] .. hole_off[f+1]-1 */
     nof_idx *tri_off;    /* nfacets + 1: boundary entities tri_off[f] .. tri_off[f+1]-1
-                          * of the mesh are the ear-cut triangles of facet f */
+                          * of the mesh are the triangles of facet f */
 } nof_plc_facets;
 
 void nof_plc_facets_free(nof_plc_facets *f);

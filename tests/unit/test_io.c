@@ -357,7 +357,10 @@ static void test_shared_geometries(void **state)
             /* the ear-cut triangles of each facet cover its polygon: n - 2 of them, and
              * their areas add up to the polygon's (Newell) area */
             for (int32_t f = 0; f < pf->nfacets; f++) {
-                nof_idx o = pf->poly_off[f], nv = pf->poly_off[f + 1] - o;
+                assert_int_equal(pf->facet_poly[f + 1] - pf->facet_poly[f], 1);
+                assert_int_equal(pf->hole_off[f + 1], pf->hole_off[f]);
+                nof_idx p = pf->facet_poly[f];
+                nof_idx o = pf->poly_off[p], nv = pf->poly_off[p + 1] - o;
                 assert_int_equal(pf->tri_off[f + 1] - pf->tri_off[f], nv - 2);
                 double nrm[3] = {0, 0, 0}, tri = 0;
                 for (nof_idx i = 0; i < nv; i++) {
@@ -464,8 +467,8 @@ static const bad_case bad_cases[] = {
      "not closed)"},
     {"bowtie-facet-3d.poly", NOF_EGEOM, "bowtie-facet-3d.poly:12: facet 1: the polygon is not "
                                         "simple"},
-    {"facet-hole-3d.poly", NOF_EUNSUP,
-     "facet-hole-3d.poly:12: facet 1: only facets of one polygon without holes are supported"},
+    {"hole-empties-facet-3d.poly", NOF_EGEOM,
+     "hole-empties-facet-3d.poly:12: facet 1: the facet is empty"},
     {"facet-two-vertices-3d.poly", NOF_EGEOM,
      "facet-two-vertices-3d.poly:13: facet 1: a polygon needs at least 3 vertices"},
 };
@@ -886,6 +889,74 @@ static void test_svg(void **state)
     nof_mesh_free(m);
 }
 
+/* General TetGen facets: the cube [0,2]^3 whose top facet is a square with a square hole
+ * (two polygons and a hole point) filled by a second facet, whose bottom has a segment
+ * inside, and whose front carries an inner polygon that is only a constraint. */
+static void test_general_facets(void **state)
+{
+    (void)state;
+    FILE *f = fopen(tmp_path("win.poly"), "w");
+    fputs("16 3 0 0\n"
+          "1 0 0 0\n2 2 0 0\n3 2 2 0\n4 0 2 0\n5 0 0 2\n6 2 0 2\n7 2 2 2\n8 0 2 2\n"
+          "9 0.5 0.5 2\n10 1.5 0.5 2\n11 1.5 1.5 2\n12 0.5 1.5 2\n"
+          "13 0.5 0 0.5\n14 1.5 0 0.5\n15 1.5 0 1.5\n16 0.5 0 1.5\n"
+          "7 1\n"
+          "2 0 1\n4 1 2 3 4\n2 1 3\n"             /* bottom with a diagonal segment */
+          "2 1 2\n4 5 6 7 8\n4 9 10 11 12\n1 1.0 1.0 2\n" /* top with a window */
+          "1 0 3\n4 9 10 11 12\n"                  /* the window */
+          "2 0 1\n4 1 2 6 5\n4 13 14 15 16\n"     /* front with a constraint square */
+          "1 0 1\n4 2 3 7 6\n1 0 1\n4 3 4 8 7\n1 0 1\n4 4 1 5 8\n"
+          "0\n1\n1 1 1 1 1 -1\n",
+          f);
+    fclose(f);
+    nof_mesh *m = NULL;
+    nof_plc_facets *pf = NULL;
+    nof_error err = {0};
+    if (nof_read_geometry_facets(tmp_path("win.poly"), &m, NULL, &pf, &err))
+        fail_msg("%s", err.msg);
+    assert_int_equal(pf->nfacets, 7);
+    assert_int_equal(pf->facet_poly[pf->nfacets], 10);
+    assert_int_equal(pf->hole_off[2] - pf->hole_off[1], 1);
+    static const double area[7] = {4, 3, 1, 4, 4, 4, 4};
+    for (int32_t k = 0; k < 7; k++) {
+        double a = 0;
+        int diagonal = 0;
+        for (nof_idx t = pf->tri_off[k]; t < pf->tri_off[k + 1]; t++) {
+            const nof_idx *v = m->bverts + 3 * t;
+            double u[3], w[3], c[3];
+            for (int i = 0; i < 3; i++) {
+                u[i] = m->xyz[3 * v[1] + i] - m->xyz[3 * v[0] + i];
+                w[i] = m->xyz[3 * v[2] + i] - m->xyz[3 * v[0] + i];
+            }
+            c[0] = u[1] * w[2] - u[2] * w[1];
+            c[1] = u[2] * w[0] - u[0] * w[2];
+            c[2] = u[0] * w[1] - u[1] * w[0];
+            a += 0.5 * sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+            for (int i = 0; i < 3; i++)
+                diagonal |= (v[i] == 0 && v[(i + 1) % 3] == 2) || (v[i] == 2 && v[(i + 1) % 3] == 0);
+        }
+        assert_true(fabs(a - area[k]) < 1e-12);
+        if (k == 0)
+            assert_true(diagonal); /* the segment inside the bottom is an edge */
+    }
+    /* the front's constraint square is triangulated on both sides: 8 + 2 triangles */
+    assert_int_equal(pf->tri_off[4] - pf->tri_off[3], 10);
+    nof_plc_facets_free(pf);
+    nof_mesh_free(m);
+    /* without the window facet the top's hole leaves the surface open */
+    f = fopen(tmp_path("open.poly"), "w");
+    fputs("12 3 0 0\n"
+          "1 0 0 0\n2 2 0 0\n3 2 2 0\n4 0 2 0\n5 0 0 2\n6 2 0 2\n7 2 2 2\n8 0 2 2\n"
+          "9 0.5 0.5 2\n10 1.5 0.5 2\n11 1.5 1.5 2\n12 0.5 1.5 2\n"
+          "6 1\n1 0 1\n4 1 2 3 4\n2 1 2\n4 5 6 7 8\n4 9 10 11 12\n1 1.0 1.0 2\n"
+          "1 0 1\n4 1 2 6 5\n1 0 1\n4 2 3 7 6\n1 0 1\n4 3 4 8 7\n1 0 1\n4 4 1 5 8\n"
+          "0\n0\n",
+          f);
+    fclose(f);
+    assert_int_equal(nof_read_geometry(tmp_path("open.poly"), &m, NULL, &err), NOF_EGEOM);
+    assert_non_null(strstr(err.msg, "open.poly:17: edge 9-10 of facet 2 belongs to no other facet"));
+}
+
 /* A .node/.ele pair as geometry input, with its sidecar. */
 static void test_node_geometry(void **state)
 {
@@ -1154,6 +1225,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_formats),
         cmocka_unit_test(test_vtu_content),
         cmocka_unit_test(test_svg),
+        cmocka_unit_test(test_general_facets),
         cmocka_unit_test(test_node_geometry),
         cmocka_unit_test(test_bad_meshes),
         cmocka_unit_test(test_msh41_foreign),
