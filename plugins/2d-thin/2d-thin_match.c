@@ -311,7 +311,13 @@ static int image_of(block *b, nof_idx p, image *out)
         skip[nskip++] = b->g.inc[p][i];
     const nof_idx k0 = b->voff[c];
     if (out->at == NOF_NONE) {
+        /* the edge holding q, and its chain neighbours: q may be a hair off its edge and
+         * arbitrarily close to an end of it */
         skip[nskip++] = b->cent[k0 + out->edge];
+        if (out->edge > 0 || b->closed[c])
+            skip[nskip++] = b->cent[k0 + (out->edge > 0 ? out->edge - 1 : ne - 1)];
+        if (out->edge + 1 < ne || b->closed[c])
+            skip[nskip++] = b->cent[k0 + (out->edge + 1 < ne ? out->edge + 1 : 0)];
     } else {
         const nof_idx v = b->cvert[k0 + out->at];
         for (int32_t i = 0; i < b->g.ninc[v] && nskip < 8; i++)
