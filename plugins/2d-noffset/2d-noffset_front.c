@@ -30,7 +30,8 @@
 #define IS_TMP(id) ((id) <= -2)
 #define TMP_INDEX(id) (-(id)-2)
 #define MAXPOLY 24
-#define PENT_ABSORBED (-2) /* vertices of a candidate polygon (a long top edge is cut in <= 16) */
+#define PENT_ABSORBED (-2)
+#define PENT_KILLED (-3) /* twisted next to a wall: the front stops there */ /* vertices of a candidate polygon (a long top edge is cut in <= 16) */
 
 static int reserve(void **p, int32_t *cap, int64_t need, size_t el)
 {
@@ -66,6 +67,8 @@ typedef struct nf_item {
     nof_idx v[3];
     int32_t left, right; /* IT_SEG: regions */
     double n[2];         /* IT_FRONT: the direction it grows into */
+    int32_t ent;         /* IT_SEG: the boundary entity it is (a piece of) */
+    int32_t stamp;       /* IT_SEG: layer in which a chain end slid along it */
 } nf_item;
 
 typedef struct nf_cell {
@@ -80,6 +83,10 @@ typedef struct nf_img {
     int32_t uf;    /* union-find parent */
     nof_idx origin;/* the front node it was offset from */
     int32_t layer;
+    int32_t wall;  /* IT_SEG item the image slides on (it splits it), -1 */
+    nof_idx exist; /* the image is this existing wall vertex, else NOF_NONE */
+    int32_t nabs;  /* wall vertices passed between the node and the image */
+    nof_idx abs[4];
 } nf_img;
 
 enum { C_QUAD, C_TRI, C_PENT, C_CORNER };
@@ -90,6 +97,8 @@ typedef struct nf_cand {
     double h, n[2];
     int32_t np, ntop, ntri;
     nof_idx poly[MAXPOLY], top[MAXPOLY], tri[3 * (MAXPOLY - 2)];
+    int32_t nwall, wall_item[2];
+    nof_idx wall_pt[2], wall_from[2]; /* the images that split wall_item, their nodes */
 } nf_cand;
 
 typedef struct nf {
@@ -101,7 +110,12 @@ typedef struct nf {
     double *xy;
     int32_t *layer;
     nof_idx *parent;
+    uint32_t *pfl;
     nof_idx np, npcap, np0;
+    int32_t nb0;          /* boundary entities of the input: the first IT_SEG items */
+    int32_t *wall_in, *wall_out; /* per point: the wall (IT_SEG item) arriving / leaving */
+    int32_t wallcap;
+    int32_t stamp;        /* layer counter for nf_item.stamp */
     nf_edge *e;
     int32_t ne, necap;
     nf_item *it;
@@ -146,7 +160,10 @@ static int add_point(nf *g, const double *x, int32_t layer, nof_idx parent, nof_
         nof_idx *npar = realloc(g->parent, (size_t)cap * sizeof *npar);
         if (npar)
             g->parent = npar;
-        if (!nx || !nl || !npar)
+        uint32_t *nfl = realloc(g->pfl, (size_t)cap * sizeof *nfl);
+        if (nfl)
+            g->pfl = nfl;
+        if (!nx || !nl || !npar || !nfl)
             return NOF_ENOMEM;
         g->npcap = cap;
     }
@@ -154,6 +171,7 @@ static int add_point(nf *g, const double *x, int32_t layer, nof_idx parent, nof_
     g->xy[2 * g->np + 1] = x[1];
     g->layer[g->np] = layer;
     g->parent[g->np] = parent;
+    g->pfl[g->np] = NOF_PF_FRONT;
     *out = g->np++;
     return 0;
 }
@@ -169,8 +187,17 @@ static int new_img(nf *g, const double *x, nof_idx origin, int32_t layer, int32_
     im->uf = g->nimg;
     im->origin = origin;
     im->layer = layer;
+    im->wall = -1;
+    im->exist = NOF_NONE;
+    im->nabs = 0;
     *out = g->nimg++;
     return 0;
+}
+
+static double dist2(const double *a, const double *b)
+{
+    double dx = a[0] - b[0], dy = a[1] - b[1];
+    return dx * dx + dy * dy;
 }
 
 static int32_t find(nf *g, int32_t k)
@@ -180,6 +207,17 @@ static int32_t find(nf *g, int32_t k)
         k = g->img[k].uf;
     }
     return k;
+}
+
+/* the id a candidate uses for image k: the wall vertex it landed on, or provisional */
+static nof_idx img_id(const nf *g, int32_t k)
+{
+    return g->img[k].exist != NOF_NONE ? g->img[k].exist : TMP(k);
+}
+
+static int img_on_wall(const nf *g, int32_t k)
+{
+    return g->img[k].wall >= 0 || g->img[k].exist != NOF_NONE;
 }
 
 /* merge two image clusters; the lower index is the root, the position the centroid */
@@ -315,6 +353,18 @@ static int visit_exact(void *vctx, int32_t item)
         return noffset2d_tri_tri_conflict(g->pr, t, q->tri, u, it->v);
     }
     if (it->kind == IT_SEG) {
+        for (int k = 0; k < q->c->nwall; k++)
+            if (q->c->wall_item[k] == item) {
+                /* the candidate splits this wall: test against its two pieces */
+                nof_idx T = q->c->wall_pt[k];
+                for (int piece = 0; piece < 2; piece++) {
+                    nof_idx v[2] = {piece ? T : it->v[0], piece ? it->v[1] : T};
+                    const double *s[2] = {pos(g, v[0]), pos(g, v[1])};
+                    if (noffset2d_tri_seg_conflict(g->pr, t, q->tri, s, v))
+                        return 1;
+                }
+                return 0;
+            }
         const double *s[2] = {pos(g, it->v[0]), pos(g, it->v[1])};
         return noffset2d_tri_seg_conflict(g->pr, t, q->tri, s, it->v);
     }
@@ -331,6 +381,9 @@ static int visit_near(void *vctx, int32_t item)
         return 0;
     if (has(q->c->poly, q->c->np, it->v[0]) || has(q->c->poly, q->c->np, it->v[1]))
         return 0;
+    for (int k = 0; k < q->c->nwall; k++)
+        if (q->c->wall_item[k] == item)
+            return 0; /* the wall the candidate slides on */
     const double *a = pos(g, it->v[0]), *b = pos(g, it->v[1]);
     if (it->kind == IT_SEG) {
         /* the side of the boundary that faces the region being grown */
@@ -411,12 +464,12 @@ static int candidate_conflicts(nf *g, const nf_cand *c)
 static int accept_candidate(nf *g, const nf_cand *c)
 {
     for (int k = 0; k < c->ntri; k++) {
-        nf_item it = {IT_TRI, {c->tri[3 * k], c->tri[3 * k + 1], c->tri[3 * k + 2]}, 0, 0, {0, 0}};
+        nf_item it = {IT_TRI, {c->tri[3 * k], c->tri[3 * k + 1], c->tri[3 * k + 2]}, 0, 0, {0, 0}, -1, -1};
         if (add_item(g, &it))
             return NOF_ENOMEM;
     }
     for (int k = 0; k + 1 < c->ntop; k++) {
-        nf_item it = {IT_FRONT, {c->top[k], c->top[k + 1], NOF_NONE}, 0, 0, {0, 0}};
+        nf_item it = {IT_FRONT, {c->top[k], c->top[k + 1], NOF_NONE}, 0, 0, {0, 0}, -1, -1};
         noffset2d_left_normal(pos(g, c->top[k]), pos(g, c->top[k + 1]), it.n);
         if (add_item(g, &it))
             return NOF_ENOMEM;
@@ -532,13 +585,191 @@ static int init_front(nf *g, int32_t r, int32_t *nfront)
     return rc;
 }
 
-/* ---------------------------------------------------------------- one layer */
+/* ---------------------------------------------------------------- sliding along walls
+ *
+ * A chain of front edges that ends against a boundary that does not grow (a wall) at an
+ * angle below pi would, moving along its normal, run into the wall or along it.  Its end
+ * node slides along the wall instead, to the point at distance h from the front edge's
+ * line (the parallel-lines solution with the wall as the second line and thickness 0),
+ * so the layers reach the wall.  The point must lie EXACTLY on the wall sub-segment (it
+ * splits it): it is the rounded point, or one of its neighbours by one ulp, that
+ * orient2d puts on the segment; when there is none the node moves along its normal.
+ * Only walls that grow on neither side are split, so no layer of the other region stands
+ * on them. */
 
-static double dist2(const double *a, const double *b)
+static int set_wall(nf *g, int32_t **map, nof_idx pt, int32_t item)
 {
-    double dx = a[0] - b[0], dy = a[1] - b[1];
-    return dx * dx + dy * dy;
+    if (pt >= g->wallcap) {
+        int32_t cap = g->wallcap ? g->wallcap : 256;
+        while (cap <= pt)
+            cap *= 2;
+        int32_t *a = realloc(g->wall_in, (size_t)cap * sizeof *a);
+        if (a)
+            g->wall_in = a;
+        int32_t *b = realloc(g->wall_out, (size_t)cap * sizeof *b);
+        if (b)
+            g->wall_out = b;
+        if (!a || !b)
+            return NOF_ENOMEM;
+        for (int32_t i = g->wallcap; i < cap; i++)
+            g->wall_in[i] = g->wall_out[i] = -1;
+        g->wallcap = cap;
+    }
+    (*map == g->wall_in ? g->wall_in : g->wall_out)[pt] = item;
+    return 0;
 }
+
+static int32_t get_wall(const nf *g, const int32_t *map, nof_idx pt)
+{
+    return pt >= 0 && pt < g->wallcap ? map[pt] : -1;
+}
+
+/* the walls of region r: its boundary half-edges (r on the left) growing on neither side */
+static int build_walls(nf *g, int32_t r)
+{
+    for (int32_t i = 0; i < g->wallcap; i++)
+        g->wall_in[i] = g->wall_out[i] = -1;
+    for (int32_t i = 0; i < g->nit; i++) {
+        const nf_item *it = &g->it[i];
+        if (it->kind != IT_SEG || (it->left != r && it->right != r) || it->left == it->right)
+            continue;
+        int32_t side[2] = {it->left, it->right}, grows = 0;
+        for (int k = 0; k < 2 && !grows; k++) {
+            if (side[k] == NOF_NONE)
+                continue;
+            nof_boundary_sizing bs;
+            int rc = g->h->sizing_boundary(g->st, g->m->bmarker[it->ent], it->left, it->right,
+                                           side[k], &bs);
+            if (rc)
+                return g->h->fail(g->st, rc, "2d-noffset: no sizing for boundary entity %d",
+                                  (int)it->ent);
+            grows = bs.grows;
+        }
+        if (grows)
+            continue;
+        nof_idx a = it->left == r ? it->v[0] : it->v[1], b = it->left == r ? it->v[1] : it->v[0];
+        if (get_wall(g, g->wall_out, a) < 0 && set_wall(g, &g->wall_out, a, i))
+            return NOF_ENOMEM;
+        if (get_wall(g, g->wall_in, b) < 0 && set_wall(g, &g->wall_in, b, i))
+            return NOF_ENOMEM;
+    }
+    return 0;
+}
+
+typedef struct wall_slide {
+    int result;     /* 1: slid; 0: no wall in the way; -1: blocked, must not move */
+    double t[2];
+    int32_t item;   /* the wall piece t splits, -1 when t is an existing wall vertex */
+    nof_idx exist;
+    nof_idx abs[4]; /* wall vertices passed, from the node on */
+    int32_t nabs;
+} wall_slide;
+
+/* Slides front node p (normal n, thickness h) up the wall that starts with item wi (and
+ * continues through map), to where the distance from the front edge's line is h: on a
+ * wall piece (exactly, see above), or on a wall vertex when that is within the last
+ * tenth of the way.  Wall vertices passed on the way become vertices of the cell. */
+static void slide_on_wall(nf *g, nof_idx p, int32_t wi, const int32_t *map, const double *n,
+                          double h, wall_slide *ws)
+{
+    ws->result = 0;
+    ws->item = -1;
+    ws->exist = NOF_NONE;
+    ws->nabs = 0;
+    if (wi < 0 || (g->it[wi].v[0] != p && g->it[wi].v[1] != p))
+        return;
+    const double *P = pos(g, p);
+    nof_idx x0 = g->it[wi].v[0] == p ? g->it[wi].v[1] : g->it[wi].v[0];
+    const double *X0 = pos(g, x0);
+    double len0 = sqrt(dist2(P, X0));
+    double dn = ((X0[0] - P[0]) * n[0] + (X0[1] - P[1]) * n[1]) / len0;
+    if (!(dn > 0.17364817766693033)) /* sin(10 deg): the wall does not rise from the front */
+        return;
+    /* a wall within 30 degrees of the normal: moving along the normal would graze it */
+    int blocked = dn > 0.8660254037844386;
+    nof_idx cur = p;
+    int32_t item = wi, passed[5];
+    int npassed = 0;
+    for (int step = 0; step < 5; step++) {
+        if (g->it[item].stamp == g->stamp)
+            break;
+        passed[npassed++] = item;
+        nof_idx x = g->it[item].v[0] == cur ? g->it[item].v[1] : g->it[item].v[0];
+        const double *C = pos(g, cur), *X = pos(g, x);
+        double dc = (C[0] - P[0]) * n[0] + (C[1] - P[1]) * n[1];
+        double dx = (X[0] - P[0]) * n[0] + (X[1] - P[1]) * n[1];
+        if (!(dx > dc))
+            break; /* the wall turns back */
+        if (dx < h) {
+            int32_t next = get_wall(g, map, x);
+            if (next < 0 || next == item || ws->nabs == 4)
+                break;
+            ws->abs[ws->nabs++] = x;
+            cur = x;
+            item = next;
+            continue;
+        }
+        double u = (h - dc) / (dx - dc);
+        if (u >= 0.9) {
+            ws->exist = x;
+            ws->t[0] = X[0];
+            ws->t[1] = X[1];
+            ws->result = 1;
+        } else {
+            double c[2] = {C[0] + u * (X[0] - C[0]), C[1] + u * (X[1] - C[1])};
+            for (int k = 0; k < 9 && !ws->result; k++) {
+                double q[2] = {c[0], c[1]};
+                for (int dim = 0; dim < 2; dim++) {
+                    int st = (dim == 0 ? k % 3 : k / 3) - 1;
+                    if (st)
+                        q[dim] = nextafter(q[dim], st > 0 ? HUGE_VAL : -HUGE_VAL);
+                }
+                if (g->pr->orient2d(C, X, q) == 0 && g->pr->in_diametral(2, C, X, q) > 0) {
+                    ws->t[0] = q[0];
+                    ws->t[1] = q[1];
+                    ws->item = item;
+                    ws->result = 1;
+                }
+            }
+        }
+        break;
+    }
+    if (ws->result == 1) {
+        for (int k = 0; k < npassed; k++)
+            g->it[passed[k]].stamp = g->stamp; /* one chain end per wall piece and layer */
+        return;
+    }
+    ws->nabs = 0;
+    ws->result = blocked ? -1 : 0;
+}
+
+/* An accepted image t on wall item wi (from front node p): split the wall into (p, t)
+ * and (t, x) and hand the rest of it to t. */
+static int split_wall(nf *g, int32_t wi, nof_idx p, nof_idx t)
+{
+    nf_item piece = g->it[wi];
+    int pk = g->it[wi].v[0] == p ? 0 : 1;
+    nof_idx x = g->it[wi].v[1 - pk];
+    g->it[wi].v[1 - pk] = t; /* (p, t), same orientation */
+    piece.v[pk] = t;         /* (t, x) */
+    piece.stamp = -1;
+    int32_t ni = g->nit;
+    if (add_item(g, &piece))
+        return NOF_ENOMEM;
+    g->pfl[t] |= NOF_PF_BOUNDARY;
+    if (get_wall(g, g->wall_in, p) == wi && set_wall(g, &g->wall_in, t, ni))
+        return NOF_ENOMEM;
+    if (get_wall(g, g->wall_out, p) == wi && set_wall(g, &g->wall_out, t, ni))
+        return NOF_ENOMEM;
+    /* the far end now sees the new piece */
+    if (get_wall(g, g->wall_in, x) == wi && set_wall(g, &g->wall_in, x, ni))
+        return NOF_ENOMEM;
+    if (get_wall(g, g->wall_out, x) == wi && set_wall(g, &g->wall_out, x, ni))
+        return NOF_ENOMEM;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- one layer */
 
 static int push_cand(nf *g, nf_cand **out)
 {
@@ -563,7 +794,7 @@ static int top_chain(nf *g, nf_cand *c, int32_t ta, int32_t tb, nof_idx oa, nof_
         pieces = (int)ceil(len / g->maxedge);
     if (pieces > 16 || c->ntop + pieces + 1 > MAXPOLY)
         return 1;
-    c->top[c->ntop++] = TMP(ta);
+    c->top[c->ntop++] = img_id(g, ta);
     for (int i = 1; i < pieces; i++) {
         double t = (double)i / pieces;
         double x[2] = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
@@ -576,7 +807,7 @@ static int top_chain(nf *g, nf_cand *c, int32_t ta, int32_t tb, nof_idx oa, nof_
     }
     if (pieces > 1)
         g->nsplit++;
-    c->top[c->ntop++] = TMP(tb);
+    c->top[c->ntop++] = img_id(g, tb);
     return 0;
 }
 
@@ -609,6 +840,35 @@ static int reserve_scratch(nf *g)
     return 0;
 }
 
+/* The image of the chain end p of edge ei (at its start when at_start): slid along the
+ * wall, or along the edge's normal; a blocked chain end stops its edge. */
+static int chain_end_image(nf *g, int32_t ei, nof_idx p, const wall_slide *ws, int at_start,
+                           int32_t layer, int32_t *out)
+{
+    const nf_edge *e = &g->e[ei];
+    double img[2][2];
+    if (ws->result == 1) {
+        img[0][0] = ws->t[0];
+        img[0][1] = ws->t[1];
+    } else if (at_start) {
+        noffset2d_node_images(g->pr, NULL, pos(g, e->a), pos(g, e->b), 0, g->eh[ei], 0, img);
+    } else {
+        noffset2d_node_images(g->pr, pos(g, e->a), pos(g, e->b), NULL, g->eh[ei], 0, 0, img);
+    }
+    if (new_img(g, img[0], p, layer, out))
+        return NOF_ENOMEM;
+    nf_img *im = &g->img[*out];
+    if (ws->result == 1) {
+        im->wall = ws->item;
+        im->exist = ws->exist;
+        im->nabs = ws->nabs;
+        memcpy(im->abs, ws->abs, sizeof im->abs);
+    } else if (ws->result < 0) {
+        g->pent[ei] = PENT_KILLED;
+    }
+    return 0;
+}
+
 /* Grows one layer on the active front edges of g->region; *grown = candidates accepted. */
 static int grow_layer(nf *g, int32_t *grown)
 {
@@ -632,6 +892,7 @@ static int grow_layer(nf *g, int32_t *grown)
     *grown = 0;
     if (nact == 0)
         return 0;
+    g->stamp++;
     g->nimg = 0;
     g->ncand = 0;
 
@@ -667,16 +928,26 @@ static int grow_layer(nf *g, int32_t *grown)
                 c->level = e->level;
                 c->h = 0.5 * (g->eh[f] + g->eh[ei]);
             }
-        } else if (noffset2d_node_images(g->pr, NULL, pos(g, e->a), pos(g, e->b), 0, g->eh[ei],
-                                         0, img) == 1) {
-            if (new_img(g, img[0], e->a, layer, &g->ia[ei]))
-                return NOF_ENOMEM;
+        } else {
+            double n[2];
+            noffset2d_left_normal(pos(g, e->a), pos(g, e->b), n);
+            int32_t wi = f == NOF_NONE ? get_wall(g, g->wall_in, e->a) : -1;
+            wall_slide ws;
+            slide_on_wall(g, e->a, wi, g->wall_in, n, g->eh[ei], &ws);
+            rc = chain_end_image(g, ei, e->a, &ws, 1, layer, &g->ia[ei]);
+            if (rc)
+                return rc;
         }
         nof_idx nx = e->next;
         if (nx == NOF_NONE || !g->e[nx].active) {
-            noffset2d_node_images(g->pr, pos(g, e->a), pos(g, e->b), NULL, g->eh[ei], 0, 0, img);
-            if (new_img(g, img[0], e->b, layer, &g->ib[ei]))
-                return NOF_ENOMEM;
+            double n[2];
+            noffset2d_left_normal(pos(g, e->a), pos(g, e->b), n);
+            int32_t wi = nx == NOF_NONE ? get_wall(g, g->wall_out, e->b) : -1;
+            wall_slide ws;
+            slide_on_wall(g, e->b, wi, g->wall_out, n, g->eh[ei], &ws);
+            rc = chain_end_image(g, ei, e->b, &ws, 0, layer, &g->ib[ei]);
+            if (rc)
+                return rc;
         }
     }
 
@@ -687,7 +958,7 @@ static int grow_layer(nf *g, int32_t *grown)
             int32_t ei = g->act[k];
             const nf_edge *e = &g->e[ei];
             int32_t A = find(g, g->ia[ei]), B = find(g, g->ib[ei]);
-            if (A == B)
+            if (A == B || g->pent[ei] == PENT_KILLED)
                 continue;
             const double *p = pos(g, e->a), *q = pos(g, e->b), *a = g->img[A].x,
                          *b = g->img[B].x;
@@ -700,6 +971,12 @@ static int grow_layer(nf *g, int32_t *grown)
                 double a2[2] = {a[0] + f * (a[0] - p[0]), a[1] + f * (a[1] - p[1])};
                 double b2[2] = {b[0] + f * (b[0] - q[0]), b[1] + f * (b[1] - q[1])};
                 predicted = (b2[0] - a2[0]) * (b[0] - a[0]) + (b2[1] - a2[1]) * (b[1] - a[1]) <= 0;
+            }
+            if ((!convex || predicted) && (img_on_wall(g, A) || img_on_wall(g, B))) {
+                /* an image on a wall must stay there: no collapse, the twist stops it */
+                if (!convex)
+                    g->pent[ei] = PENT_KILLED;
+                continue;
             }
             if (!convex || predicted) {
                 unite(g, A, B);
@@ -784,13 +1061,34 @@ static int grow_layer(nf *g, int32_t *grown)
         if (bad < 0)
             return bad;
         if (c->kind != C_TRI && !bad) {
-            for (int i = c->ntop - 1; i >= 0; i--)
-                c->poly[c->np++] = c->top[i];
+            /* base, then the wall vertices a sliding end at the base's end passed, the top
+             * backwards, and those of a sliding end at the base's start */
+            const nf_img *ib_ = &g->img[B], *ia_ = &g->img[A];
+            if (c->np + ib_->nabs + c->ntop + ia_->nabs > MAXPOLY) {
+                bad = 1;
+            } else {
+                for (int i = 0; i < ib_->nabs; i++)
+                    c->poly[c->np++] = ib_->abs[i];
+                for (int i = c->ntop - 1; i >= 0; i--)
+                    c->poly[c->np++] = c->top[i];
+                for (int i = ia_->nabs - 1; i >= 0; i--)
+                    c->poly[c->np++] = ia_->abs[i];
+            }
             /* isotropic: the layer is as thick as its edges are long */
             double len = sqrt(dist2(pos(g, c->top[0]), pos(g, c->top[c->ntop - 1])));
             if (c->h >= g->opt->isotropy * len)
                 bad = 1;
         }
+        if (g->pent[ei] == PENT_KILLED)
+            bad = 1;
+        for (int i = 0; i < c->np && c->nwall < 2; i++)
+            if (IS_TMP(c->poly[i]) && g->img[TMP_INDEX(c->poly[i])].wall >= 0) {
+                c->wall_item[c->nwall] = g->img[TMP_INDEX(c->poly[i])].wall;
+                const nf_img *wim = &g->img[TMP_INDEX(c->poly[i])];
+                /* the wall piece starts at the last wall vertex passed, or at the node */
+                c->wall_from[c->nwall] = wim->nabs ? wim->abs[wim->nabs - 1] : wim->origin;
+                c->wall_pt[c->nwall++] = c->poly[i];
+            }
         c->accepted = !bad; /* provisional: the tests below decide */
     }
     /* the corner triangles of the first layer: (P, image for e, image for f) */
@@ -856,9 +1154,9 @@ static int grow_layer(nf *g, int32_t *grown)
                 g->nrejected++;
             continue;
         }
-        nof_idx *lists[3] = {c->poly, c->top, c->tri};
-        int counts[3] = {c->np, c->ntop, 3 * c->ntri};
-        for (int l = 0; l < 3 && !rc; l++)
+        nof_idx *lists[4] = {c->poly, c->top, c->tri, c->wall_pt};
+        int counts[4] = {c->np, c->ntop, 3 * c->ntri, c->nwall};
+        for (int l = 0; l < 4 && !rc; l++)
             for (int i = 0; i < counts[l] && !rc; i++) {
                 nof_idx v = lists[l][i];
                 if (!IS_TMP(v))
@@ -878,6 +1176,11 @@ static int grow_layer(nf *g, int32_t *grown)
             if (IS_TMP(g->it[i].v[k]))
                 g->it[i].v[k] = map[TMP_INDEX(g->it[i].v[k])];
     free(map);
+    for (int32_t k = 0; k < g->ncand && !rc; k++) {
+        const nf_cand *c = &g->cand[k];
+        for (int w = 0; w < c->nwall && c->accepted && !rc; w++)
+            rc = split_wall(g, c->wall_item[w], c->wall_from[w], c->wall_pt[w]);
+    }
     if (rc)
         return rc;
 
@@ -930,13 +1233,16 @@ static int grow_layer(nf *g, int32_t *grown)
         }
         for (int32_t i = 0; i < nnew; i++)
             start[i] = end[i] = NOF_NONE;
+        /* (a chain end that landed on an existing wall vertex is no new point: no link) */
         for (int32_t i = ne_before; i < g->ne; i++) {
-            if (start[g->e[i].a - np_before] == NOF_NONE)
+            if (g->e[i].a >= np_before && start[g->e[i].a - np_before] == NOF_NONE)
                 start[g->e[i].a - np_before] = i;
-            if (end[g->e[i].b - np_before] == NOF_NONE)
+            if (g->e[i].b >= np_before && end[g->e[i].b - np_before] == NOF_NONE)
                 end[g->e[i].b - np_before] = i;
         }
         for (int32_t i = ne_before; i < g->ne; i++) {
+            if (g->e[i].b < np_before)
+                continue;
             nof_idx nx = start[g->e[i].b - np_before];
             if (nx != NOF_NONE && g->e[nx].prev == NOF_NONE && nx != i) {
                 g->e[i].next = nx;
@@ -1061,6 +1367,24 @@ static int subdivide_cells(nf *g, slice_edge **se, int32_t *nse)
         }
     }
     qsort(t, (size_t)nt, sizeof *t, cmp_edge_ref);
+    /* a lateral edge on a wall (a chain end that slid) cannot take inner points: they
+     * would not lie exactly on the wall */
+    for (int32_t i = 0; i < g->nit; i++) {
+        const nf_item *it = &g->it[i];
+        if (it->kind != IT_SEG)
+            continue;
+        nof_idx lo = it->v[0] < it->v[1] ? it->v[0] : it->v[1];
+        nof_idx hi = it->v[0] < it->v[1] ? it->v[1] : it->v[0];
+        for (int32_t k = find_edge(t, nt, lo, hi); k >= 0 && k < nt && t[k].lo == lo && t[k].hi == hi;
+             k++) {
+            const nf_cell *cl = &g->c[t[k].cell];
+            const nof_idx *v = &g->cv[cl->off];
+            int left = (v[0] == lo || v[3] == lo) && (v[0] == hi || v[3] == hi);
+            int right = (v[1] == lo || v[2] == lo) && (v[1] == hi || v[2] == hi);
+            if (cl->quad && (left || right))
+                lev[t[k].cell] = 0;
+        }
+    }
     /* neighbours across a lateral edge differ by at most one level */
     for (int changed = 1; changed;) {
         changed = 0;
@@ -1236,11 +1560,11 @@ static int publish(nf *g)
     for (int32_t c = 0; c < g->nc; c++)
         if (g->c[c].nv == 3)
             ntri++;
-    rc = h->mesh_reserve(m, g->np, m->nb + nfront + nse, m->ne + ntri, m->ncell + g->nc - ntri,
+    rc = h->mesh_reserve(m, g->np, m->nb + (g->nit) + nfront + nse, m->ne + ntri, m->ncell + g->nc - ntri,
                          m->ncellv + g->ncv);
     for (nof_idx i = g->np0; i < g->np && !rc; i++) {
         nof_idx id;
-        rc = h->mesh_add_point(m, &g->xy[2 * i], g->layer[i], g->parent[i], NOF_PF_FRONT, &id);
+        rc = h->mesh_add_point(m, &g->xy[2 * i], g->layer[i], g->parent[i], g->pfl[i], &id);
         if (!rc && id != i)
             rc = NOF_EALGO;
     }
@@ -1251,6 +1575,20 @@ static int publish(nf *g)
             rc = h->mesh_add_element(m, &g->cv[cl->off], cl->region, &id);
         else
             rc = h->mesh_add_cell(m, &g->cv[cl->off], cl->nv, cl->region, NOF_CELL_POLYGON, &id);
+    }
+    /* walls split by sliding chain ends: the first piece keeps the entity */
+    for (int32_t i = 0; i < g->nit && !rc; i++) {
+        const nf_item *it = &g->it[i];
+        if (it->kind != IT_SEG)
+            continue;
+        if (i < g->nb0) {
+            m->bverts[2 * i] = it->v[0];
+            m->bverts[2 * i + 1] = it->v[1];
+            continue;
+        }
+        nof_idx id;
+        rc = h->mesh_add_boundary(m, it->v, m->bmarker[it->ent], it->left, it->right,
+                                  m->bflags[it->ent], &id);
     }
     const uint32_t locked = NOF_BF_FRONT | NOF_BF_LOCKED;
     for (int32_t i = 0; i < g->ne && !rc; i++) {
@@ -1273,6 +1611,9 @@ static void nf_free(nf *g)
     free(g->xy);
     free(g->layer);
     free(g->parent);
+    free(g->pfl);
+    free(g->wall_in);
+    free(g->wall_out);
     free(g->e);
     free(g->it);
     noffset2d_adt_free(g->adt);
@@ -1301,6 +1642,8 @@ static int grow_all(nf *g)
     if (rc)
         return rc;
     g->np0 = g->np;
+    g->nb0 = m->nb;
+    g->stamp = 0;
     double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
     for (nof_idx i = 0; i < m->np; i++)
         for (int k = 0; k < 2; k++) {
@@ -1314,7 +1657,7 @@ static int grow_all(nf *g)
         return NOF_ENOMEM;
     for (nof_idx j = 0; j < m->nb; j++) {
         nf_item it = {IT_SEG, {m->bverts[2 * j], m->bverts[2 * j + 1], NOF_NONE},
-                      m->bregion[2 * j], m->bregion[2 * j + 1], {0, 0}};
+                      m->bregion[2 * j], m->bregion[2 * j + 1], {0, 0}, j, -1};
         if (add_item(g, &it))
             return NOF_ENOMEM;
     }
@@ -1328,6 +1671,8 @@ static int grow_all(nf *g)
         g->terminateline = rs.terminateline;
         int32_t nfront = 0;
         rc = init_front(g, g->region, &nfront);
+        if (!rc)
+            rc = build_walls(g, g->region);
         if (rc)
             return rc;
         int32_t layers = 0, cells = g->nc;

@@ -214,7 +214,7 @@ static nof_mesh *rectangle(double w, double hgt, int pieces, int top_pieces)
     tu_segment(m, b, c, 2, 1, NOF_NONE, 4);
     tu_segment(m, c, d, 3, 1, NOF_NONE, top_pieces);
     tu_segment(m, d, a, 2, 1, NOF_NONE, 4);
-    double s[2] = {w / 2, hgt / 2};
+    double s[2] = {w * 0.5123, hgt * 0.4567}; /* off every grid line */
     nof_mesh_add_seed(m, s, 1);
     return m;
 }
@@ -259,7 +259,7 @@ static void test_straight_front_thickness(void **state)
                          " \"interfaces\": [{\"boundary\": \"base\", \"sides\": [\"bulk\"]}]}";
     nof_mesh *layers = nof_mesh_clone(m);
     assert_true(flow(layers, NULL, sizing, 0, NULL, NULL, 1));
-    int seen[7] = {0};
+    int seen[7] = {0}, walls = 0;
     for (nof_idx i = m->np; i < layers->np; i++) {
         int k = layers->layer[i];
         nof_idx p = layers->parent[i];
@@ -267,8 +267,11 @@ static void test_straight_front_thickness(void **state)
         assert_true(p >= 0 && p < i);
         assert_true(layers->pflags[i] & NOF_PF_FRONT);
         const double *x = &layers->xyz[2 * i], *px = &layers->xyz[2 * p];
-        if (x[0] < 0.5 || x[0] > 3.5)
-            continue; /* the ends erode at the walls */
+        if (x[0] == 0 || x[0] == 4) {
+            walls++; /* the chain ends slid up the walls, exactly on them */
+            assert_int_equal(layers->pflags[i], NOF_PF_FRONT | NOF_PF_BOUNDARY);
+            continue;
+        }
         /* layer k: total thickness hloc (f^k - 1) / (f - 1), on the growth line of p */
         double y = 0.01 * (pow(1.5, k) - 1) / 0.5;
         assert_true(fabs(x[1] - y) <= 1e-9 * y);
@@ -277,16 +280,21 @@ static void test_straight_front_thickness(void **state)
         seen[k]++;
     }
     for (int k = 1; k <= 6; k++)
-        assert_true(seen[k] >= 14);
-    /* the layer edges are locked constraints */
+        assert_true(seen[k] == 19);
+    assert_int_equal(walls, 12);
+    /* the layer edges are locked constraints; the walls were split by the sliding ends */
     int locked = 0;
     for (nof_idx j = m->nb; j < layers->nb; j++) {
+        if (layers->bmarker[j] == 2) {
+            assert_int_equal(layers->bflags[j], NOF_BF_GEOMETRY);
+            continue;
+        }
         assert_int_equal(layers->bmarker[j], NOF_NONE);
         assert_int_equal(layers->bflags[j], NOF_BF_FRONT | NOF_BF_LOCKED);
         assert_int_equal(layers->bregion[2 * j], 1);
         locked++;
     }
-    assert_true(locked >= 6 * 14);
+    assert_int_equal(locked, 6 * 20);
     nof_mesh_free(layers);
     assert_true(flow(m, NULL, sizing, 8.0, NULL, NULL, 0));
     nof_mesh_free(m);
@@ -396,6 +404,11 @@ static void test_terminateline_pentagons(void **state)
         if (n != 5)
             continue;
         const nof_idx *v = &layers->cell_verts[o];
+        int on_wall = 0;
+        for (int k = 0; k < 5; k++)
+            on_wall |= layers->xyz[2 * v[k]] == 0 || layers->xyz[2 * v[k]] == 4;
+        if (on_wall)
+            continue; /* a chain end sliding up a wall past a wall vertex */
         /* L P R R' L': the base points lie on the previous layer, never in the rigid ones */
         int top_layer = layers->layer[v[3]];
         assert_true(top_layer > 3);

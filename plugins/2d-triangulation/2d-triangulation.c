@@ -215,8 +215,10 @@ static int triangulation2d_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         rc = NOF_ENOMEM;
         goto done;
     }
-    memcpy(in.elem, m->elem, (size_t)(3 * m->ne) * sizeof *in.elem);
-    memcpy(in.eregion, m->eregion, (size_t)m->ne * sizeof *in.eregion);
+    if (m->ne > 0) {
+        memcpy(in.elem, m->elem, (size_t)(3 * m->ne) * sizeof *in.elem);
+        memcpy(in.eregion, m->eregion, (size_t)m->ne * sizeof *in.eregion);
+    }
     in.off[0] = 0;
     if (m->ncell > 0) {
         memcpy(in.off, m->cell_off, (size_t)(m->ncell + 1) * sizeof *in.off);
