@@ -137,34 +137,36 @@ static int brio_order(const nof_dt2 *dt, nof_idx first, nof_idx n, nof_idx *orde
     return rc;
 }
 
-/* Starts an empty triangulation from the first three non-collinear points of the order;
- * their positions in `order` are set to NOF_NONE.  NOF_EGEOM when all are collinear. */
-static int start_triangulation(nof_dt2 *dt, nof_idx *order, nof_idx n)
+/* Starts an empty triangulation from the first three non-collinear of vertices
+ * first .. first+n-1 (in that order); their positions go to used[3].  NOF_EGEOM when all
+ * are collinear. */
+static int start_triangulation(nof_dt2 *dt, nof_idx first, nof_idx n, nof_idx used[3])
 {
-    nof_idx a = order[0], ib = NOF_NONE, ic = NOF_NONE;
-    const double *pa = dt2_xy(dt, a);
+    nof_idx ib = NOF_NONE, ic = NOF_NONE;
+    const double *pa = dt2_xy(dt, first);
     for (nof_idx i = 1; i < n && ib < 0; i++) {
-        const double *p = dt2_xy(dt, order[i]);
+        const double *p = dt2_xy(dt, first + i);
         if (p[0] != pa[0] || p[1] != pa[1])
             ib = i;
     }
     if (ib < 0)
         return dt2_fail(dt, NOF_EGEOM, "insert_points: all %d points coincide", (int)n);
-    const double *pb = dt2_xy(dt, order[ib]);
+    const double *pb = dt2_xy(dt, first + ib);
     double o = 0;
     for (nof_idx i = ib + 1; i < n && ic < 0; i++) {
-        o = nof_orient2d(pa, pb, dt2_xy(dt, order[i]));
+        o = nof_orient2d(pa, pb, dt2_xy(dt, first + i));
         if (o != 0)
             ic = i;
     }
     if (ic < 0)
         return dt2_fail(dt, NOF_EGEOM, "insert_points: all %d points are collinear", (int)n);
-    nof_idx b = order[ib], c = order[ic];
     if (o > 0)
-        dt2_init_triangle(dt, a, b, c);
+        dt2_init_triangle(dt, first, first + ib, first + ic);
     else
-        dt2_init_triangle(dt, a, c, b);
-    order[0] = order[ib] = order[ic] = NOF_NONE;
+        dt2_init_triangle(dt, first, first + ic, first + ib);
+    used[0] = 0;
+    used[1] = ib;
+    used[2] = ic;
     return 0;
 }
 
@@ -242,28 +244,42 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
     for (nof_idx i = 0; i < n; i++)
         dt->vtri[first + i] = NOF_NONE;
     nof_idx *order = nof_xrealloc_array(NULL, (size_t)n, sizeof *order);
-    if (!order)
+    nof_idx *inverse_vtri = order ? nof_xrealloc_array(NULL, (size_t)n, sizeof *order) : NULL;
+    if (!inverse_vtri) {
+        free(order);
         return dt2_fail(dt, NOF_ENOMEM, "insert_points: out of memory for %d points", (int)n);
+    }
     rc = brio_order(dt, first, n, order);
     if (rc) {
         free(order);
+        free(inverse_vtri);
         return dt2_fail(dt, rc, "insert_points: out of memory sorting %d points", (int)n);
     }
     /* Euler: n vertices plus the infinite one give 2n - 2 triangles, infinite included */
     rc = dt2_reserve_triangles(dt, dt->nt + 2 * (n + 1));
-    if (rc == 0 && dt->nt == 0)
-        rc = start_triangulation(dt, order, n);
     if (rc) {
         free(order);
+        free(inverse_vtri);
         return rc;
     }
+    /* Build with the vertices numbered in insertion order, so that vertices near each
+     * other in the plane are near each other in memory (a third faster for 10^6 random
+     * points); the caller's numbering is restored at the end. */
+    for (nof_idx r = 0; r < n; r++) {
+        const double *p = xy + 2 * (size_t)(order[r] - first);
+        dt->xy[2 * (size_t)(first + r)] = p[0];
+        dt->xy[2 * (size_t)(first + r) + 1] = p[1];
+    }
+    nof_idx used[3] = {NOF_NONE, NOF_NONE, NOF_NONE};
+    if (dt->nt == 0)
+        rc = start_triangulation(dt, first, n, used);
     dt->nv = first + n;
     nof_idx hint = dt->last;
     nof_idx ndup = 0;
-    for (nof_idx i = 0; i < n && rc == 0; i++) {
-        nof_idx v = order[i];
-        if (v < 0)
+    for (nof_idx r = 0; r < n && rc == 0; r++) {
+        if (r == used[0] || r == used[1] || r == used[2])
             continue;
+        nof_idx v = first + r;
         int32_t where;
         nof_idx h = dt2_locate(dt, dt2_xy(dt, v), hint, &where);
         if (h < 0) {
@@ -271,17 +287,27 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
             break;
         }
         if (where == NOF_DT2_ON_VERTEX) {
-            /* of coincident points of this batch the lowest id stays the vertex */
+            /* of coincident points of this batch the lowest input id stays the vertex */
             nof_idx w = dt->tv[h];
-            if (w >= first && v < w)
+            int take = w >= first && order[v - first] < order[w - first];
+            if (take)
                 take_over_vertex(dt, w, v);
-            dt->vtri[w < first || v > w ? v : w] = NOF_NONE;
+            dt->vtri[take ? w : v] = NOF_NONE;
             ndup++;
             continue;
         }
         rc = dt2_insert_located(dt, v, h, where, NULL);
         hint = dt->last;
     }
+    /* back to the caller's numbering (also after a failure: the structure stays valid) */
+    for (size_t k = 0; k < 3 * (size_t)dt->nt; k++)
+        if (dt->tv[k] >= first)
+            dt->tv[k] = order[dt->tv[k] - first];
+    for (nof_idx r = 0; r < n; r++)
+        inverse_vtri[order[r] - first] = dt->vtri[first + r];
+    memcpy(dt->vtri + first, inverse_vtri, sizeof *inverse_vtri * (size_t)n);
+    free(inverse_vtri);
+    memcpy(dt->xy + 2 * (size_t)first, xy, 2 * sizeof(double) * (size_t)n);
     if (vertex_of && rc == 0)
         for (nof_idx i = 0; i < n; i++) {
             nof_idx v = first + i;
