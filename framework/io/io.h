@@ -113,24 +113,24 @@ enum nof_mesh_format {
 /* An int32 per element written as VTU cell data (other formats ignore it).  values has
  * m->ne + m->ncell entries: simplices first, then cells; split cells repeat their value. */
 typedef struct nof_cell_flags {
-    const char *name;        /* e.g. "delaunay_violation"; [A-Za-z][A-Za-z0-9_]* */
-    const int32_t *values;   /* borrowed for the call */
+    const char *name;      /* e.g. "delaunay_violation"; [A-Za-z][A-Za-z0-9_]* */
+    const int32_t *values; /* borrowed for the call */
 } nof_cell_flags;
 
 typedef struct nof_write_options {
-    int32_t format;          /* enum nof_mesh_format */
-    double scale;            /* coordinates are multiplied by it (um -> cm: 1e-4); 0 = 1 */
-    int32_t keep_quads;      /* 1: 4-vertex NOF_CELL_POLYGON cells written as quads and
-                              * NOF_CELL_PRISM cells as prisms (msh41, vtu), other polygons
-                              * split; 0: all cells split into simplices (exact ear cutting,
-                              * prisms into 3 tets by the smallest-index diagonal rule).
-                              * msh22, node and svg always split. */
+    int32_t format;     /* enum nof_mesh_format */
+    double scale;       /* coordinates are multiplied by it (um -> cm: 1e-4); 0 = 1 */
+    int32_t keep_quads; /* 1: 4-vertex NOF_CELL_POLYGON cells written as quads and
+                         * NOF_CELL_PRISM cells as prisms (msh41, vtu), other polygons
+                         * split; 0: all cells split into simplices (exact ear cutting,
+                         * prisms into 3 tets by the smallest-index diagonal rule).
+                         * msh22, node and svg always split. */
     int32_t nflags;
     const nof_cell_flags *flags;
     /* SVG only */
-    int32_t svg_zoom;        /* 1: show only svg_window */
-    double svg_window[4];    /* xmin, ymin, xmax, ymax in mesh units (before scale) */
-    int32_t svg_width;       /* pixels; 0 = 1000 (height follows the aspect ratio) */
+    int32_t svg_zoom;     /* 1: show only svg_window */
+    double svg_window[4]; /* xmin, ymin, xmax, ymax in mesh units (before scale) */
+    int32_t svg_width;    /* pixels; 0 = 1000 (height follows the aspect ratio) */
 } nof_write_options;
 
 /* Defaults: auto format, scale 1, split cells, no flags, no zoom, width 1000. */
@@ -148,8 +148,7 @@ int nof_format_from_path(const char *path, int32_t *fmt, nof_error *err);
  * written.  Gmsh physical names are the region / boundary names sanitised by
  * nof_physical_name; a region or marker without a table entry is named region_<id> /
  * boundary_<marker>. */
-int nof_write_mesh(const nof_mesh *m, const char *path, const nof_write_options *o,
-                   nof_error *err);
+int nof_write_mesh(const nof_mesh *m, const char *path, const nof_write_options *o, nof_error *err);
 
 /* Sanitises name into [A-Za-z][A-Za-z0-9_:@]*: other characters become '_', a name not
  * starting with a letter gets the prefix "r_" (or is "unnamed" when empty).  Writes at most

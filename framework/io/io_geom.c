@@ -13,8 +13,8 @@ static int sgn(double x)
 }
 
 /* x in the closed triangle (a, b, c) of orientation s (+1 / -1)? */
-static int in_closed_triangle(const double *a, const double *b, const double *c,
-                              const double *x, int s)
+static int in_closed_triangle(const double *a, const double *b, const double *c, const double *x,
+                              int s)
 {
     return s * sgn(nof_orient2d(a, b, x)) >= 0 && s * sgn(nof_orient2d(b, c, x)) >= 0 &&
            s * sgn(nof_orient2d(c, a, x)) >= 0;
@@ -39,8 +39,9 @@ typedef struct earcut {
 
 static int ec_convex(const earcut *e, int v)
 {
-    return e->s * sgn(nof_orient2d(e->pts + 2 * e->prev[v], e->pts + 2 * v,
-                                   e->pts + 2 * e->next[v])) > 0;
+    return e->s *
+               sgn(nof_orient2d(e->pts + 2 * e->prev[v], e->pts + 2 * v, e->pts + 2 * e->next[v])) >
+           0;
 }
 
 static int ec_is_ear(const earcut *e, int v)
@@ -71,8 +72,8 @@ int io_earcut(const double *pts, int nv, int *tri)
             (pts[2 * i] == pts[2 * lo] && pts[2 * i + 1] < pts[2 * lo + 1]))
             lo = i;
     earcut e = {pts, NULL, NULL, NULL, 0, 0, NULL, NULL};
-    e.s = sgn(nof_orient2d(pts + 2 * ((lo + nv - 1) % nv), pts + 2 * lo,
-                           pts + 2 * ((lo + 1) % nv)));
+    e.s =
+        sgn(nof_orient2d(pts + 2 * ((lo + nv - 1) % nv), pts + 2 * lo, pts + 2 * ((lo + 1) % nv)));
     if (e.s == 0)
         return NOF_EGEOM;
     e.next = malloc(sizeof(int) * (size_t)nv * 3);
@@ -239,14 +240,13 @@ int io_orient_elements(nof_mesh *m, const char *path, nof_error *err)
     int k = m->dim + 1;
     for (nof_idx t = 0; t < m->ne; t++) {
         nof_idx *v = m->elem + (size_t)k * t;
-        double o = m->dim == 2
-                       ? nof_orient2d(m->xyz + 2 * (size_t)v[0], m->xyz + 2 * (size_t)v[1],
-                                      m->xyz + 2 * (size_t)v[2])
-                       : nof_orient3d(m->xyz + 3 * (size_t)v[0], m->xyz + 3 * (size_t)v[1],
-                                      m->xyz + 3 * (size_t)v[2], m->xyz + 3 * (size_t)v[3]);
+        double o = m->dim == 2 ? nof_orient2d(m->xyz + 2 * (size_t)v[0], m->xyz + 2 * (size_t)v[1],
+                                              m->xyz + 2 * (size_t)v[2])
+                               : nof_orient3d(m->xyz + 3 * (size_t)v[0], m->xyz + 3 * (size_t)v[1],
+                                              m->xyz + 3 * (size_t)v[2], m->xyz + 3 * (size_t)v[3]);
         if (o == 0)
-            return nof_error_set(err, NOF_EGEOM, "%s: element %d is degenerate (zero %s)",
-                                 path, (int)t + 1, m->dim == 2 ? "area" : "volume");
+            return nof_error_set(err, NOF_EGEOM, "%s: element %d is degenerate (zero %s)", path,
+                                 (int)t + 1, m->dim == 2 ? "area" : "volume");
         if (o < 0) {
             nof_idx x = v[0];
             v[0] = v[1];

@@ -31,8 +31,7 @@ static void write_physical_names(FILE *f, const nof_mesh *m, const io_names *nm)
     fprintf(f, "$EndPhysicalNames\n");
 }
 
-static void write_msh22(FILE *f, const nof_mesh *m, const io_cells *c, const io_names *nm,
-                        double s)
+static void write_msh22(FILE *f, const nof_mesh *m, const io_cells *c, const io_names *nm, double s)
 {
     fprintf(f, "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n");
     write_physical_names(f, m, nm);
@@ -70,8 +69,7 @@ static int order_cmp(const void *a, const void *b)
     return (p->e > q->e) - (p->e < q->e);
 }
 
-static int write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_names *nm,
-                       double s)
+static int write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_names *nm, double s)
 {
     int d = m->dim;
     int32_t ngroups = nm->nbnd + nm->nreg;
@@ -110,8 +108,8 @@ static int write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_n
     for (int32_t g = 0; g < ngroups; g++) {
         const double *b = box + 6 * g;
         int32_t tag = g < nm->nbnd ? nm->bnd_marker[g] : nm->reg_id[g - nm->nbnd];
-        fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g 1 %d 0\n", (int)tag, b[0], b[1],
-                b[2], b[3], b[4], b[5], (int)tag);
+        fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g 1 %d 0\n", (int)tag, b[0], b[1], b[2],
+                b[3], b[4], b[5], (int)tag);
     }
     if (nm->nreg == 0)
         fprintf(f, "1 0 0 0 0 0 0 0 0\n");
@@ -139,8 +137,8 @@ static int write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_n
             j++;
         int32_t g = ord[i].group;
         int32_t tag = g < nm->nbnd ? nm->bnd_marker[g] : nm->reg_id[g - nm->nbnd];
-        fprintf(f, "%d %d %d %d\n", g < nm->nbnd ? d - 1 : d, (int)tag,
-                gmsh_type(ord[i].shape), (int)(j - i));
+        fprintf(f, "%d %d %d %d\n", g < nm->nbnd ? d - 1 : d, (int)tag, gmsh_type(ord[i].shape),
+                (int)(j - i));
         for (int32_t k = i; k < j; k++) {
             int32_t e = ord[k].e;
             fprintf(f, "%d", (int)k + 1);
@@ -156,8 +154,8 @@ static int write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_n
     return 0;
 }
 
-int io_write_msh(const nof_mesh *m, const char *path, int version41,
-                 const nof_write_options *o, nof_error *err)
+int io_write_msh(const nof_mesh *m, const char *path, int version41, const nof_write_options *o,
+                 nof_error *err)
 {
     io_cells c;
     io_names nm;
@@ -191,10 +189,10 @@ int io_write_msh(const nof_mesh *m, const char *path, int version41,
 /* ------------------------------------------------------------------ reader ---- */
 
 typedef struct msh_elem {
-    int32_t type;   /* Gmsh element type */
+    int32_t type; /* Gmsh element type */
     int32_t phys;
     int32_t nv;
-    long v[6];      /* node tags */
+    long v[6]; /* node tags */
 } msh_elem;
 
 typedef struct msh_data {
@@ -203,9 +201,17 @@ typedef struct msh_data {
     size_t nnodes, node_cap;
     msh_elem *el;
     size_t nel, el_cap;
-    struct { int dim; long tag; char *name; } *names;
+    struct {
+        int dim;
+        long tag;
+        char *name;
+    } * names;
     size_t nnames;
-    struct { int dim; long tag; long phys; } *ent;
+    struct {
+        int dim;
+        long tag;
+        long phys;
+    } * ent;
     size_t nent;
 } msh_data;
 
@@ -238,7 +244,8 @@ static int type_dim(long type)
     switch (type) {
     case 15: return 0;
     case 1: return 1;
-    case 2: case 3: return 2;
+    case 2:
+    case 3: return 2;
     default: return 3;
     }
 }
@@ -271,8 +278,10 @@ static int add_elem(io_lines *L, msh_data *d, long type, long phys, nof_error *e
 {
     int nv = type_nverts(type);
     if (nv < 0)
-        return io_fail(L, err, NOF_EUNSUP, "element type %ld is not supported (only points, "
-                       "lines, triangles, quadrangles, tetrahedra, prisms)", type);
+        return io_fail(L, err, NOF_EUNSUP,
+                       "element type %ld is not supported (only points, "
+                       "lines, triangles, quadrangles, tetrahedra, prisms)",
+                       type);
     if (d->nel == d->el_cap) {
         size_t n = d->el_cap ? d->el_cap * 2 : 1024;
         msh_elem *e = nof_xrealloc_array(d->el, n, sizeof *e);
@@ -482,8 +491,7 @@ static int read_elements41(io_lines *L, msh_data *d, nof_error *err)
         for (long i = 0; i < cnt; i++) {
             long id;
             if ((rc = io_need_line(L, "an element", err)) ||
-                (rc = io_int(L, &id, "element tag", err)) ||
-                (rc = add_elem(L, d, type, phys, err)))
+                (rc = io_int(L, &id, "element tag", err)) || (rc = add_elem(L, d, type, phys, err)))
                 return rc;
         }
     }
@@ -512,9 +520,8 @@ static int build_mesh(const char *path, msh_data *d, nof_mesh **out, nof_error *
     if (maxdim == 2)
         for (size_t i = 0; i < d->nnodes; i++)
             if (d->node_xyz[3 * i + 2] != 0)
-                return nof_error_set(err, NOF_EUNSUP,
-                                     "%s: a 2D mesh must have z = 0 (node %ld)", path,
-                                     d->node_tag[i]);
+                return nof_error_set(err, NOF_EUNSUP, "%s: a 2D mesh must have z = 0 (node %ld)",
+                                     path, d->node_tag[i]);
     tag_index *ti = nof_xrealloc_array(NULL, d->nnodes, sizeof *ti);
     nof_mesh *m = nof_mesh_new(maxdim);
     int rc = 0;
@@ -530,8 +537,7 @@ static int build_mesh(const char *path, msh_data *d, nof_mesh **out, nof_error *
     qsort(ti, d->nnodes, sizeof *ti, tag_cmp);
     for (size_t i = 1; i < d->nnodes; i++)
         if (ti[i].tag == ti[i - 1].tag) {
-            rc = nof_error_set(err, NOF_EPARSE, "%s: node tag %ld appears twice", path,
-                               ti[i].tag);
+            rc = nof_error_set(err, NOF_EPARSE, "%s: node tag %ld appears twice", path, ti[i].tag);
             goto done;
         }
     for (size_t e = 0; e < d->nel && rc == 0; e++) {
@@ -544,25 +550,25 @@ static int build_mesh(const char *path, msh_data *d, nof_mesh **out, nof_error *
             tag_index key = {el->v[k], 0}, *hit;
             hit = bsearch(&key, ti, d->nnodes, sizeof *ti, tag_cmp);
             if (!hit) {
-                rc = nof_error_set(err, NOF_EPARSE, "%s: element %zu uses unknown node %ld",
-                                   path, e + 1, el->v[k]);
+                rc = nof_error_set(err, NOF_EPARSE, "%s: element %zu uses unknown node %ld", path,
+                                   e + 1, el->v[k]);
                 goto done;
             }
             v[k] = hit->i;
         }
         if (ed == maxdim - 1) {
             if (el->type == 3) {
-                rc = nof_error_set(err, NOF_EUNSUP, "%s: quadrangle boundary faces are not "
-                                   "supported", path);
+                rc = nof_error_set(err, NOF_EUNSUP,
+                                   "%s: quadrangle boundary faces are not "
+                                   "supported",
+                                   path);
                 goto done;
             }
-            rc = nof_mesh_add_boundary(m, v, el->phys, NOF_NONE, NOF_NONE, NOF_BF_GEOMETRY,
-                                       NULL);
+            rc = nof_mesh_add_boundary(m, v, el->phys, NOF_NONE, NOF_NONE, NOF_BF_GEOMETRY, NULL);
         } else if (el->type == 2 || el->type == 4) {
             rc = nof_mesh_add_element(m, v, el->phys, NULL);
         } else {
-            if (el->type == 3 && nof_orient2d(m->xyz + 2 * (size_t)v[0],
-                                              m->xyz + 2 * (size_t)v[1],
+            if (el->type == 3 && nof_orient2d(m->xyz + 2 * (size_t)v[0], m->xyz + 2 * (size_t)v[1],
                                               m->xyz + 2 * (size_t)v[2]) < 0) {
                 nof_idx x = v[1];
                 v[1] = v[3];

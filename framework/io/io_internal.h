@@ -9,12 +9,12 @@
 /* ---- line-oriented text input: '#' starts a comment, blank lines are skipped ---- */
 typedef struct io_lines {
     const char *path;
-    char *buf;       /* whole file, NUL-terminated */
+    char *buf; /* whole file, NUL-terminated */
     size_t len, pos;
-    int lineno;      /* line number of `line` (1-based) */
-    char *line;      /* current line, comment stripped */
-    char *cur;       /* parse position inside `line` */
-    int keep_hash;   /* 1: '#' is no comment (Gmsh, XML) */
+    int lineno;    /* line number of `line` (1-based) */
+    char *line;    /* current line, comment stripped */
+    char *cur;     /* parse position inside `line` */
+    int keep_hash; /* 1: '#' is no comment (Gmsh, XML) */
 } io_lines;
 
 /* Reads the whole file.  NOF_EIO with "FILE: cannot open: why" on failure. */
@@ -28,7 +28,7 @@ int io_need_line(io_lines *L, const char *what, nof_error *err);
 /* Tokens of the current line.  Errors name the file, line and `what`. */
 int io_int(io_lines *L, long *v, const char *what, nof_error *err);
 int io_real(io_lines *L, double *v, const char *what, nof_error *err); /* finite only */
-int io_has_token(io_lines *L);   /* another token on the current line? */
+int io_has_token(io_lines *L);                   /* another token on the current line? */
 int io_end_of_line(io_lines *L, nof_error *err); /* error when tokens are left */
 /* "FILE:LINE: ..." for the current line (returns code). */
 int io_fail(io_lines *L, nof_error *err, int code, const char *fmt, ...) NOF_PRINTF(4, 5);
@@ -36,8 +36,8 @@ int io_fail(io_lines *L, nof_error *err, int code, const char *fmt, ...) NOF_PRI
 /* ---- atomic output ---- */
 typedef struct io_out {
     FILE *f;
-    char *tmp;       /* temporary name in the target's directory */
-    char *path;      /* final name */
+    char *tmp;  /* temporary name in the target's directory */
+    char *path; /* final name */
 } io_out;
 
 int io_out_open(io_out *o, const char *path, nof_error *err);
@@ -82,9 +82,9 @@ int io_names_bnd_index(const io_names *nm, int32_t marker); /* -1 if absent */
  * src = ne + k). */
 enum io_shape { IO_LINE = 1, IO_TRI = 2, IO_QUAD = 3, IO_TET = 4, IO_PRISM = 5 };
 typedef struct io_cells {
-    int32_t n, nbnd;   /* all of them; the first nbnd are boundary entities */
-    int32_t *shape;    /* enum io_shape */
-    nof_idx *off;      /* n + 1 entries into verts */
+    int32_t n, nbnd; /* all of them; the first nbnd are boundary entities */
+    int32_t *shape;  /* enum io_shape */
+    nof_idx *off;    /* n + 1 entries into verts */
     nof_idx *verts;
     int32_t *tag;
     int32_t *src;
@@ -105,14 +105,11 @@ void io_cells_orient(io_cells *c, const nof_mesh *m, int conv);
 int io_cells_positive_tags(const io_cells *c, const char *path, nof_error *err);
 
 /* The writers, called by nof_write_mesh with the options resolved. */
-int io_write_msh(const nof_mesh *m, const char *path, int version41,
-                 const nof_write_options *o, nof_error *err);
-int io_write_vtu(const nof_mesh *m, const char *path, const nof_write_options *o,
+int io_write_msh(const nof_mesh *m, const char *path, int version41, const nof_write_options *o,
                  nof_error *err);
-int io_write_node(const nof_mesh *m, const char *path, const nof_write_options *o,
-                  nof_error *err);
-int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o,
-                 nof_error *err);
+int io_write_vtu(const nof_mesh *m, const char *path, const nof_write_options *o, nof_error *err);
+int io_write_node(const nof_mesh *m, const char *path, const nof_write_options *o, nof_error *err);
+int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o, nof_error *err);
 
 /* The mesh readers, called by nof_read_mesh. */
 int io_read_msh(const char *path, nof_mesh **out, nof_error *err);
@@ -125,9 +122,34 @@ void io_orient_prism(const nof_mesh *m, nof_idx *v);
  * naming `what` and the element when one is degenerate. */
 int io_orient_elements(nof_mesh *m, const char *path, nof_error *err);
 
+/* ---- shared by the geometry readers (io_poly.c, io_facets.c) ---- */
+/* What the readers remember for messages after parsing. */
+typedef struct io_geom_lines {
+    int *vert; /* input line of vertex i */
+    int *ent;  /* input line of boundary entity j (segment / facet of triangle j) */
+    int nent_cap;
+    int *seed; /* input line of seed s */
+    int nseed_cap;
+} io_geom_lines;
+
+int io_push_line(int **arr, int *cap, int at, int line);
+int io_oom(const char *path, nof_error *err);
+/* A vertex reference of the file (ids from base) -> 0-based index, range-checked. */
+int io_vertex_ref(io_lines *L, const nof_mesh *m, long base, nof_idx *v, const char *what,
+                  nof_error *err);
+/* Exactly equal coordinates: "FILE:LINE: vertex b duplicates vertex a". */
+int io_check_duplicates(const char *path, const nof_mesh *m, long base, const int *vline,
+                        nof_error *err);
+/* The TetGen facets section (its header line is current), triangulated into m. */
+int io_read_facets(io_lines *L, nof_mesh *m, long base, nof_plc_facets *pf, io_geom_lines *gl,
+                   nof_error *err);
+/* Repeated facets and closedness of the PLC's surface. */
+int io_check_plc(const char *path, const nof_mesh *m, const nof_plc_facets *pf, long base,
+                 const io_geom_lines *gl, nof_error *err);
+
 /* 2D PSLG checks of a geometry read from L->path: duplicates, crossings, closedness.
  * seg_line[j] is the input line of segment j, vert_line[i] of vertex i. */
-int io_validate_pslg(const nof_mesh *m, const char *path, const int *vert_line,
-                     const int *seg_line, nof_error *err);
+int io_validate_pslg(const nof_mesh *m, const char *path, const int *vert_line, const int *seg_line,
+                     nof_error *err);
 
 #endif

@@ -37,8 +37,8 @@ static int only_keys(const char *path, const char *text, const cJSON *obj, const
             ok |= strcmp(it->string, keys[k]) == 0;
         int line = ok ? 0 : key_line(text, it->string);
         if (!ok && line)
-            return nof_error_set(err, NOF_EPARSE, "%s:%d: %s%sunknown key '%s'", path, line,
-                                 where, *where ? ": " : "", it->string);
+            return nof_error_set(err, NOF_EPARSE, "%s:%d: %s%sunknown key '%s'", path, line, where,
+                                 *where ? ": " : "", it->string);
         if (!ok)
             return nof_error_set(err, NOF_EPARSE, "%s: %s%sunknown key '%s'", path, where,
                                  *where ? ": " : "", it->string);
@@ -62,8 +62,8 @@ static int valid_name(const char *s)
     if (!((*s >= 'A' && *s <= 'Z') || (*s >= 'a' && *s <= 'z')))
         return 0;
     for (s++; *s; s++)
-        if (!((*s >= 'A' && *s <= 'Z') || (*s >= 'a' && *s <= 'z') ||
-              (*s >= '0' && *s <= '9') || *s == '_'))
+        if (!((*s >= 'A' && *s <= 'Z') || (*s >= 'a' && *s <= 'z') || (*s >= '0' && *s <= '9') ||
+              *s == '_'))
             return 0;
     return 1;
 }
@@ -74,9 +74,10 @@ static const char *string_member(const cJSON *o, const char *key)
     return cJSON_IsString(v) ? v->valuestring : NULL;
 }
 
-static int load_tables(const char *path, const char *text, const cJSON *root, nof_mesh *m, nof_error *err)
+static int load_tables(const char *path, const char *text, const cJSON *root, nof_mesh *m,
+                       nof_error *err)
 {
-    static const char *const top[] = {"units",    "dimension", "regions", "boundaries",
+    static const char *const top[] = {"units",     "dimension",   "regions", "boundaries",
                                       "suggested", "description", NULL};
     static const char *const rkeys[] = {"name", "material", NULL};
     static const char *const bkeys[] = {"name", "kind", NULL};
@@ -91,8 +92,7 @@ static int load_tables(const char *path, const char *text, const cJSON *root, no
         return nof_error_set(err, NOF_EUNSUP, "%s: units: only \"um\" is supported", path);
     const cJSON *dim = cJSON_GetObjectItemCaseSensitive(root, "dimension");
     if (dim && (!cJSON_IsNumber(dim) || dim->valuedouble != m->dim))
-        return nof_error_set(err, NOF_EGEOM, "%s: dimension: the geometry is %dD", path,
-                             m->dim);
+        return nof_error_set(err, NOF_EGEOM, "%s: dimension: the geometry is %dD", path, m->dim);
     const cJSON *regions = cJSON_GetObjectItemCaseSensitive(root, "regions");
     if (regions && !cJSON_IsObject(regions))
         return nof_error_set(err, NOF_EPARSE, "%s: regions: not an object", path);
@@ -101,8 +101,7 @@ static int load_tables(const char *path, const char *text, const cJSON *root, no
         snprintf(where, sizeof where, "regions.%s", r->string);
         int32_t id;
         if (parse_id(r->string, &id))
-            return nof_error_set(err, NOF_EPARSE, "%s: %s: the key is no integer id", path,
-                                 where);
+            return nof_error_set(err, NOF_EPARSE, "%s: %s: the key is no integer id", path, where);
         if (!cJSON_IsObject(r))
             return nof_error_set(err, NOF_EPARSE, "%s: %s: not an object", path, where);
         if ((rc = only_keys(path, text, r, where, rkeys, err)))
@@ -110,18 +109,15 @@ static int load_tables(const char *path, const char *text, const cJSON *root, no
         const char *name = string_member(r, "name"), *mat = string_member(r, "material");
         if (!name || !valid_name(name))
             return nof_error_set(err, NOF_EPARSE,
-                                 "%s: %s.name: missing or not [A-Za-z][A-Za-z0-9_]*", path,
-                                 where);
+                                 "%s: %s.name: missing or not [A-Za-z][A-Za-z0-9_]*", path, where);
         if (cJSON_GetObjectItemCaseSensitive(r, "material") && !mat)
-            return nof_error_set(err, NOF_EPARSE, "%s: %s.material: not a string", path,
-                                 where);
+            return nof_error_set(err, NOF_EPARSE, "%s: %s.material: not a string", path, where);
         if (nof_mesh_region(m, id))
-            return nof_error_set(err, NOF_EPARSE, "%s: %s: region id given twice", path,
-                                 where);
+            return nof_error_set(err, NOF_EPARSE, "%s: %s: region id given twice", path, where);
         for (int32_t i = 0; i < m->nregions; i++)
             if (strcmp(m->regions[i].name, name) == 0)
-                return nof_error_set(err, NOF_EPARSE, "%s: %s.name: '%s' is used twice",
-                                     path, where, name);
+                return nof_error_set(err, NOF_EPARSE, "%s: %s.name: '%s' is used twice", path,
+                                     where, name);
         if (nof_mesh_add_region(m, id, name, mat ? mat : ""))
             return nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
     }
@@ -133,8 +129,8 @@ static int load_tables(const char *path, const char *text, const cJSON *root, no
         snprintf(where, sizeof where, "boundaries.%s", b->string);
         int32_t marker;
         if (parse_id(b->string, &marker))
-            return nof_error_set(err, NOF_EPARSE, "%s: %s: the key is no integer marker",
-                                 path, where);
+            return nof_error_set(err, NOF_EPARSE, "%s: %s: the key is no integer marker", path,
+                                 where);
         if (!cJSON_IsObject(b))
             return nof_error_set(err, NOF_EPARSE, "%s: %s: not an object", path, where);
         if ((rc = only_keys(path, text, b, where, bkeys, err)))
@@ -142,8 +138,7 @@ static int load_tables(const char *path, const char *text, const cJSON *root, no
         const char *name = string_member(b, "name"), *kind = string_member(b, "kind");
         if (!name || !valid_name(name))
             return nof_error_set(err, NOF_EPARSE,
-                                 "%s: %s.name: missing or not [A-Za-z][A-Za-z0-9_]*", path,
-                                 where);
+                                 "%s: %s.name: missing or not [A-Za-z][A-Za-z0-9_]*", path, where);
         int32_t k = -1;
         for (int i = 1; kind && i < 4; i++)
             if (strcmp(kind, kinds[i]) == 0)
@@ -157,13 +152,12 @@ static int load_tables(const char *path, const char *text, const cJSON *root, no
             return nof_error_set(err, NOF_EPARSE, "%s: %s: marker given twice", path, where);
         for (int32_t i = 0; i < m->nboundaries; i++)
             if (strcmp(m->boundaries[i].name, name) == 0)
-                return nof_error_set(err, NOF_EPARSE, "%s: %s.name: '%s' is used twice",
-                                     path, where, name);
+                return nof_error_set(err, NOF_EPARSE, "%s: %s.name: '%s' is used twice", path,
+                                     where, name);
         for (int32_t i = 0; i < m->nregions; i++)
             if (strcmp(m->regions[i].name, name) == 0)
-                return nof_error_set(err, NOF_EPARSE,
-                                     "%s: %s.name: '%s' is also a region name", path, where,
-                                     name);
+                return nof_error_set(err, NOF_EPARSE, "%s: %s.name: '%s' is also a region name",
+                                     path, where, name);
         if (nof_mesh_add_boundary_info(m, marker, name, k))
             return nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
     }

@@ -12,8 +12,8 @@ static const char *material_colour(const char *mat, int index)
 {
     static const struct {
         const char *name, *colour;
-    } known[] = {{"Silicon", "#a9c4eb"}, {"Oxide", "#f4e7a1"},    {"PolySilicon", "#e8a3a3"},
-                 {"Nitride", "#b5e3b0"}, {"Metal", "#c9c9c9"},    {"Aluminum", "#c9c9c9"},
+    } known[] = {{"Silicon", "#a9c4eb"},   {"Oxide", "#f4e7a1"}, {"PolySilicon", "#e8a3a3"},
+                 {"Nitride", "#b5e3b0"},   {"Metal", "#c9c9c9"}, {"Aluminum", "#c9c9c9"},
                  {"Germanium", "#d6b3e6"}, {"SiGe", "#c6a6e0"}};
     static const char *palette[] = {"#ffd59e", "#9ee6ff", "#ffb3de", "#d0f0a0",
                                     "#c0c0ff", "#ffc0a0", "#a0e0c0", "#e0e0a0"};
@@ -44,8 +44,7 @@ static int visible(const nof_mesh *m, const view *v, const nof_idx *vs, int n)
     return hi[0] >= v->x0 && lo[0] <= v->x1 && hi[1] >= v->y0 && lo[1] <= v->y1;
 }
 
-int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o,
-                 nof_error *err)
+int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o, nof_error *err)
 {
     view v;
     if (o->svg_zoom) {
@@ -87,13 +86,14 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
     }
     FILE *f = out.f;
     int legend_h = 16 * (nm.nreg + 1);
-    fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-               "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
-               "viewBox=\"0 0 %d %d\">\n",
-            (int)o->svg_width, (int)height + legend_h, (int)o->svg_width,
-            (int)height + legend_h);
-    fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
-               "<svg x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" overflow=\"hidden\">\n",
+    fprintf(f,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
+            "viewBox=\"0 0 %d %d\">\n",
+            (int)o->svg_width, (int)height + legend_h, (int)o->svg_width, (int)height + legend_h);
+    fprintf(f,
+            "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
+            "<svg x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" overflow=\"hidden\">\n",
             (int)o->svg_width, (int)height);
     for (int32_t r = 0; r < nm.nreg; r++) {
         const nof_region_info *ri = nof_mesh_region(m, nm.reg_id[r]);

@@ -236,8 +236,7 @@ int io_out_commit(io_out *o, int n, nof_error *err)
     }
     for (int i = 0; i < n && rc == 0; i++)
         if (rename(o[i].tmp, o[i].path) != 0) {
-            rc = nof_error_set(err, NOF_EIO, "%s: cannot rename: %s", o[i].path,
-                               strerror(errno));
+            rc = nof_error_set(err, NOF_EIO, "%s: cannot rename: %s", o[i].path, strerror(errno));
             for (int k = 0; k < i; k++) /* no partial set of files */
                 unlink(o[k].path);
         } else {

@@ -5,8 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-int io_write_node(const nof_mesh *m, const char *path, const nof_write_options *o,
-                  nof_error *err)
+int io_write_node(const nof_mesh *m, const char *path, const nof_write_options *o, nof_error *err)
 {
     int d = m->dim;
     const char *ext[3] = {".node", ".ele", d == 2 ? ".poly" : ".face"};

@@ -47,8 +47,8 @@ enum { SEG_OK = 0, SEG_CROSS, SEG_OVERLAP, SEG_VERTEX };
 
 /* Classifies segments s = (a, b) and t = (c, d) (distinct vertex ids; no duplicate
  * positions).  *which gets the vertex on the other's interior for SEG_VERTEX. */
-static int seg_pair(const double *xy, nof_idx a, nof_idx b, nof_idx c, nof_idx d,
-                    nof_idx *which, int *on_first)
+static int seg_pair(const double *xy, nof_idx a, nof_idx b, nof_idx c, nof_idx d, nof_idx *which,
+                    int *on_first)
 {
     const double *A = xy + 2 * (size_t)a, *B = xy + 2 * (size_t)b, *C = xy + 2 * (size_t)c,
                  *D = xy + 2 * (size_t)d;
@@ -167,11 +167,11 @@ static int check_intersections(const nof_mesh *m, const char *path, const int *s
             int on_first = 0;
             int kind = seg_pair(m->xyz, sv[0], sv[1], tv[0], tv[1], &which, &on_first);
             if (kind == SEG_CROSS)
-                rc = nof_error_set(err, NOF_EGEOM, "%s:%d: segment %d crosses segment %d",
-                                   path, seg_line[t], (int)t + 1, (int)s + 1);
+                rc = nof_error_set(err, NOF_EGEOM, "%s:%d: segment %d crosses segment %d", path,
+                                   seg_line[t], (int)t + 1, (int)s + 1);
             else if (kind == SEG_OVERLAP)
-                rc = nof_error_set(err, NOF_EGEOM, "%s:%d: segment %d overlaps segment %d",
-                                   path, seg_line[t], (int)t + 1, (int)s + 1);
+                rc = nof_error_set(err, NOF_EGEOM, "%s:%d: segment %d overlaps segment %d", path,
+                                   seg_line[t], (int)t + 1, (int)s + 1);
             else if (kind == SEG_VERTEX)
                 rc = nof_error_set(err, NOF_EGEOM,
                                    "%s:%d: vertex %d lies on the interior of segment %d", path,
@@ -283,8 +283,8 @@ done:
     return rc;
 }
 
-int io_validate_pslg(const nof_mesh *m, const char *path, const int *vert_line,
-                     const int *seg_line, nof_error *err)
+int io_validate_pslg(const nof_mesh *m, const char *path, const int *vert_line, const int *seg_line,
+                     nof_error *err)
 {
     size_t n = (size_t)m->nb;
     seg_ref *s = nof_xrealloc_array(NULL, n, sizeof *s);

@@ -10,8 +10,15 @@
 #include "mesh/mesh.h"
 #include "predicates/predicates.h"
 
-enum { VTK_VERTEX = 1, VTK_LINE = 3, VTK_TRIANGLE = 5, VTK_POLYGON = 7, VTK_QUAD = 9,
-       VTK_TETRA = 10, VTK_WEDGE = 13 };
+enum {
+    VTK_VERTEX = 1,
+    VTK_LINE = 3,
+    VTK_TRIANGLE = 5,
+    VTK_POLYGON = 7,
+    VTK_QUAD = 9,
+    VTK_TETRA = 10,
+    VTK_WEDGE = 13
+};
 
 static int vtk_type(int shape)
 {
@@ -19,8 +26,7 @@ static int vtk_type(int shape)
     return t[shape];
 }
 
-static void int_array(FILE *f, const char *name, const char *type, int32_t n,
-                      const int32_t *v)
+static void int_array(FILE *f, const char *name, const char *type, int32_t n, const int32_t *v)
 {
     fprintf(f, "<DataArray type=\"%s\" Name=\"%s\" format=\"ascii\">\n", type, name);
     for (int32_t i = 0; i < n; i++)
@@ -41,10 +47,9 @@ static void write_vtu(FILE *f, const nof_mesh *m, const io_cells *c, const io_na
                     "<DataArray type=\"Int32\" Name=\"%s\" NumberOfTuples=\"2\" "
                     "format=\"ascii\">\n%d %d\n</DataArray>\n",
                     grp ? nm->reg_name[i] : nm->bnd_name[i],
-                    (int)(grp ? nm->reg_id[i] : nm->bnd_marker[i]),
-                    grp ? m->dim : m->dim - 1);
-    fprintf(f, "</FieldData>\n<Piece NumberOfPoints=\"%d\" NumberOfCells=\"%d\">\n",
-            (int)m->np, (int)c->n);
+                    (int)(grp ? nm->reg_id[i] : nm->bnd_marker[i]), grp ? m->dim : m->dim - 1);
+    fprintf(f, "</FieldData>\n<Piece NumberOfPoints=\"%d\" NumberOfCells=\"%d\">\n", (int)m->np,
+            (int)c->n);
     fprintf(f, "<Points>\n<DataArray type=\"Float64\" Name=\"Points\" "
                "NumberOfComponents=\"3\" format=\"ascii\">\n");
     for (nof_idx i = 0; i < m->np; i++) {
@@ -78,8 +83,7 @@ static void write_vtu(FILE *f, const nof_mesh *m, const io_cells *c, const io_na
     fprintf(f, "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
 }
 
-int io_write_vtu(const nof_mesh *m, const char *path, const nof_write_options *o,
-                 nof_error *err)
+int io_write_vtu(const nof_mesh *m, const char *path, const nof_write_options *o, nof_error *err)
 {
     io_cells c;
     io_names nm;
@@ -198,13 +202,15 @@ static int parse_vtu(const char *path, char *buf, vtu_data *d, nof_error *err)
     while ((p = strchr(p, '<'))) {
         const char *end = strchr(p, '>');
         if (!end)
-            return nof_error_set(err, NOF_EPARSE, "%s:%d: unterminated tag", path,
-                                 line_at(buf, p));
+            return nof_error_set(err, NOF_EPARSE, "%s:%d: unterminated tag", path, line_at(buf, p));
         static const struct {
             const char *tag;
             int sec;
-        } secs[] = {{"FieldData", S_FIELD}, {"Points", S_POINTS}, {"Cells", S_CELLS},
-                    {"PointData", S_PDATA}, {"CellData", S_CDATA}};
+        } secs[] = {{"FieldData", S_FIELD},
+                    {"Points", S_POINTS},
+                    {"Cells", S_CELLS},
+                    {"PointData", S_PDATA},
+                    {"CellData", S_CDATA}};
         int closing = p[1] == '/';
         const char *name = p + 1 + closing;
         int matched = 0;
@@ -216,8 +222,8 @@ static int parse_vtu(const char *path, char *buf, vtu_data *d, nof_error *err)
             }
         }
         if (!matched && !closing && strncmp(name, "AppendedData", 12) == 0)
-            return nof_error_set(err, NOF_EUNSUP, "%s:%d: appended VTU data is not supported",
-                                 path, line_at(buf, p));
+            return nof_error_set(err, NOF_EUNSUP, "%s:%d: appended VTU data is not supported", path,
+                                 line_at(buf, p));
         if (!matched && !closing && strncmp(name, "DataArray", 9) == 0) {
             char aname[128] = "", fmt[32] = "ascii";
             attr(p, end, "Name", aname, sizeof aname);
@@ -228,8 +234,8 @@ static int parse_vtu(const char *path, char *buf, vtu_data *d, nof_error *err)
                                      path, line_at(buf, p), aname);
             const char *close = strstr(end, "</DataArray>");
             if (!close)
-                return nof_error_set(err, NOF_EPARSE, "%s:%d: DataArray %s is not closed",
-                                     path, line_at(buf, p), aname);
+                return nof_error_set(err, NOF_EPARSE, "%s:%d: DataArray %s is not closed", path,
+                                     line_at(buf, p), aname);
             vtu_array *a = NULL, scratch = {{0}, NULL, 0};
             if (sec == S_POINTS)
                 a = &d->points;
@@ -275,8 +281,11 @@ static int vtk_dim(int t)
     switch (t) {
     case VTK_VERTEX: return 0;
     case VTK_LINE: return 1;
-    case VTK_TRIANGLE: case VTK_POLYGON: case VTK_QUAD: return 2;
-    case VTK_TETRA: case VTK_WEDGE: return 3;
+    case VTK_TRIANGLE:
+    case VTK_POLYGON:
+    case VTK_QUAD: return 2;
+    case VTK_TETRA:
+    case VTK_WEDGE: return 3;
     default: return -1;
     }
 }
@@ -312,8 +321,7 @@ int io_read_vtu(const char *path, nof_mesh **out, nof_error *err)
     for (size_t e = 0; e < nc; e++) {
         int t = (int)d.types.v[e];
         if (vtk_dim(t) < 0) {
-            rc = nof_error_set(err, NOF_EUNSUP, "%s: VTK cell type %d is not supported", path,
-                               t);
+            rc = nof_error_set(err, NOF_EUNSUP, "%s: VTK cell type %d is not supported", path, t);
             goto done;
         }
         if (vtk_dim(t) == 3)
@@ -321,8 +329,8 @@ int io_read_vtu(const char *path, nof_mesh **out, nof_error *err)
     }
     for (size_t i = 0; dim == 2 && i < np; i++)
         if (d.points.v[3 * i + 2] != 0) {
-            rc = nof_error_set(err, NOF_EUNSUP, "%s: a 2D mesh must have z = 0 (point %zu)",
-                               path, i);
+            rc = nof_error_set(err, NOF_EUNSUP, "%s: a 2D mesh must have z = 0 (point %zu)", path,
+                               i);
             goto done;
         }
     m = nof_mesh_new(dim);
@@ -355,11 +363,11 @@ int io_read_vtu(const char *path, nof_mesh **out, nof_error *err)
                 goto done;
             }
         start = (size_t)stop;
-        static const int want[] = {[VTK_LINE] = 2, [VTK_TRIANGLE] = 3, [VTK_QUAD] = 4,
-                                   [VTK_TETRA] = 4, [VTK_WEDGE] = 6};
+        static const int want[] = {
+            [VTK_LINE] = 2, [VTK_TRIANGLE] = 3, [VTK_QUAD] = 4, [VTK_TETRA] = 4, [VTK_WEDGE] = 6};
         if (t != VTK_POLYGON && t != VTK_VERTEX && nv != want[t]) {
-            rc = nof_error_set(err, NOF_EPARSE, "%s: cell %zu has %d points for VTK type %d",
-                               path, e, nv, t);
+            rc = nof_error_set(err, NOF_EPARSE, "%s: cell %zu has %d points for VTK type %d", path,
+                               e, nv, t);
             goto done;
         }
         if (cd == dim - 1 && (t == VTK_LINE || t == VTK_TRIANGLE))

@@ -58,8 +58,8 @@ size_t nof_physical_name(const char *name, char *buf, size_t size)
         buf[n++] = '_';
     }
     for (const char *c = name; *c && n + 1 < size; c++) {
-        int ok = (*c >= 'A' && *c <= 'Z') || (*c >= 'a' && *c <= 'z') ||
-                 (*c >= '0' && *c <= '9') || *c == '_' || *c == ':' || *c == '@';
+        int ok = (*c >= 'A' && *c <= 'Z') || (*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') ||
+                 *c == '_' || *c == ':' || *c == '@';
         buf[n++] = ok ? *c : '_';
     }
     buf[n] = '\0';
@@ -233,20 +233,15 @@ int nof_write_mesh(const nof_mesh *m, const char *path, const nof_write_options 
                                  (int)i);
     }
     switch (o.format) {
-    case NOF_FMT_MSH22:
-        return io_write_msh(m, path, 0, &o, err);
-    case NOF_FMT_MSH41:
-        return io_write_msh(m, path, 1, &o, err);
-    case NOF_FMT_VTU:
-        return io_write_vtu(m, path, &o, err);
-    case NOF_FMT_NODE:
-        return io_write_node(m, path, &o, err);
+    case NOF_FMT_MSH22: return io_write_msh(m, path, 0, &o, err);
+    case NOF_FMT_MSH41: return io_write_msh(m, path, 1, &o, err);
+    case NOF_FMT_VTU: return io_write_vtu(m, path, &o, err);
+    case NOF_FMT_NODE: return io_write_node(m, path, &o, err);
     case NOF_FMT_SVG:
         if (m->dim != 2)
             return nof_error_set(err, NOF_EUNSUP, "%s: SVG output is 2D only", path);
         return io_write_svg(m, path, &o, err);
-    default:
-        return nof_error_set(err, NOF_EINVAL, "%s: unknown format %d", path, (int)o.format);
+    default: return nof_error_set(err, NOF_EINVAL, "%s: unknown format %d", path, (int)o.format);
     }
 }
 
@@ -256,8 +251,8 @@ int io_shape_nverts(int shape)
     return nv[shape];
 }
 
-static int cells_push(io_cells *c, int *cap, int *vcap, int shape, const nof_idx *v,
-                      int32_t tag, int32_t src)
+static int cells_push(io_cells *c, int *cap, int *vcap, int shape, const nof_idx *v, int32_t tag,
+                      int32_t src)
 {
     int nv = io_shape_nverts(shape);
     if (c->n + 1 >= *cap) {
@@ -296,8 +291,7 @@ static int cells_push(io_cells *c, int *cap, int *vcap, int shape, const nof_idx
     return 0;
 }
 
-int io_cells_build(const nof_mesh *m, int keep_quads, io_cells *c, const char *path,
-                   nof_error *err)
+int io_cells_build(const nof_mesh *m, int keep_quads, io_cells *c, const char *path, nof_error *err)
 {
     memset(c, 0, sizeof *c);
     int cap = 0, vcap = 0, rc = 0;
@@ -307,12 +301,12 @@ int io_cells_build(const nof_mesh *m, int keep_quads, io_cells *c, const char *p
     int d = m->dim;
     for (nof_idx j = 0; j < m->nb && rc == 0; j++)
         if (m->bmarker[j] != NOF_NONE)
-            rc = cells_push(c, &cap, &vcap, d == 2 ? IO_LINE : IO_TRI,
-                            m->bverts + (size_t)d * j, m->bmarker[j], -1 - j);
+            rc = cells_push(c, &cap, &vcap, d == 2 ? IO_LINE : IO_TRI, m->bverts + (size_t)d * j,
+                            m->bmarker[j], -1 - j);
     c->nbnd = c->n;
     for (nof_idx t = 0; t < m->ne && rc == 0; t++)
-        rc = cells_push(c, &cap, &vcap, d == 2 ? IO_TRI : IO_TET,
-                        m->elem + (size_t)(d + 1) * t, m->eregion[t], t);
+        rc = cells_push(c, &cap, &vcap, d == 2 ? IO_TRI : IO_TET, m->elem + (size_t)(d + 1) * t,
+                        m->eregion[t], t);
     nof_idx *split = NULL;
     int scap = 0;
     for (nof_idx k = 0; k < m->ncell && rc == 0; k++) {
@@ -332,8 +326,7 @@ int io_cells_build(const nof_mesh *m, int keep_quads, io_cells *c, const char *p
         if (rc == NOF_ENOMEM)
             break;
         if (rc) {
-            rc = nof_error_set(err, rc, "%s: cell %d cannot be split into simplices", path,
-                               (int)k);
+            rc = nof_error_set(err, rc, "%s: cell %d cannot be split into simplices", path, (int)k);
             break;
         }
         for (int i = 0; i < ns && rc == 0; i++)
@@ -363,8 +356,8 @@ int io_cells_positive_tags(const io_cells *c, const char *path, nof_error *err)
     for (int32_t i = 0; i < c->n; i++)
         if (c->tag[i] <= 0)
             return nof_error_set(err, NOF_EINVAL,
-                                 "%s: %s %d has %s %d; Gmsh needs positive physical tags",
-                                 path, i < c->nbnd ? "boundary entity" : "element",
+                                 "%s: %s %d has %s %d; Gmsh needs positive physical tags", path,
+                                 i < c->nbnd ? "boundary entity" : "element",
                                  i < c->nbnd ? (int)(-1 - c->src[i]) : (int)c->src[i],
                                  i < c->nbnd ? "marker" : "region", (int)c->tag[i]);
     return 0;

@@ -142,11 +142,11 @@ static nof_mesh *mesh3d(void)
     static const double top[3][3] = {{0, 0, 2}, {1, 0, 2}, {1, 1, 2}};
     for (int i = 0; i < 3; i++)
         nof_mesh_add_point(m, top[i], 2, NOF_NONE, 0, NULL);
-    static const int perm[6][3] = {{1, 2, 4}, {1, 4, 2}, {2, 1, 4}, {2, 4, 1}, {4, 1, 2}, {4, 2, 1}};
+    static const int perm[6][3] = {{1, 2, 4}, {1, 4, 2}, {2, 1, 4},
+                                   {2, 4, 1}, {4, 1, 2}, {4, 2, 1}};
     for (int k = 0; k < 6; k++) {
         nof_idx t[4] = {0, perm[k][0], perm[k][0] + perm[k][1], 7};
-        if (det3(m->xyz + 3 * t[0], m->xyz + 3 * t[1], m->xyz + 3 * t[2], m->xyz + 3 * t[3]) <
-            0) {
+        if (det3(m->xyz + 3 * t[0], m->xyz + 3 * t[1], m->xyz + 3 * t[2], m->xyz + 3 * t[3]) < 0) {
             nof_idx x = t[0];
             t[0] = t[1];
             t[1] = x;
@@ -240,8 +240,8 @@ static double region_measure(const nof_mesh *m, int32_t region)
 
 /* b was read back from a file written from a: same points, boundary, names; when
  * cells were kept, the same simplices and cells; else the same measure per region. */
-static void assert_roundtrip(const nof_mesh *a, const nof_mesh *b, int cells_kept,
-                             int layers_kept, int names_kept, double scale)
+static void assert_roundtrip(const nof_mesh *a, const nof_mesh *b, int cells_kept, int layers_kept,
+                             int names_kept, double scale)
 {
     assert_int_equal(a->dim, b->dim);
     assert_int_equal(a->np, b->np);
@@ -459,14 +459,16 @@ static const bad_case bad_cases[] = {
     {"unknown-extension.xyz", NOF_EUNSUP,
      "unknown-extension.xyz: unknown geometry format (expected .poly or .node)"},
     {"missing.poly", NOF_EIO, "missing.poly: cannot open: No such file or directory"},
-    {"seed-on-segment.poly", NOF_EGEOM, "seed-on-segment.poly:14: region point 1 lies on segment 1"},
+    {"seed-on-segment.poly", NOF_EGEOM,
+     "seed-on-segment.poly:14: region point 1 lies on segment 1"},
     {"hole-on-vertex.poly", NOF_EGEOM, "hole-on-vertex.poly:13: hole 1 lies on segment 2"},
     {"repeated-facet-3d.poly", NOF_EGEOM, "repeated-facet-3d.poly:24: facet 7 repeats facet 1"},
     {"open-surface-3d.poly", NOF_EGEOM,
      "open-surface-3d.poly:12: edge 1-4 of facet 1 belongs to no other facet (the surface is "
      "not closed)"},
-    {"bowtie-facet-3d.poly", NOF_EGEOM, "bowtie-facet-3d.poly:12: facet 1: the polygon is not "
-                                        "simple"},
+    {"bowtie-facet-3d.poly", NOF_EGEOM,
+     "bowtie-facet-3d.poly:12: facet 1: the polygon is not "
+     "simple"},
     {"hole-empties-facet-3d.poly", NOF_EGEOM,
      "hole-empties-facet-3d.poly:12: facet 1: the facet is empty"},
     {"facet-two-vertices-3d.poly", NOF_EGEOM,
@@ -485,8 +487,7 @@ static void test_bad_catalogue(void **state)
         nof_error err = {0};
         int rc = nof_read_geometry(path, &m, &s, &err);
         if (rc != bad_cases[i].code || strcmp(err.msg, want) != 0)
-            fail_msg("%s: got %d '%s', want %d '%s'", path, rc, err.msg, bad_cases[i].code,
-                     want);
+            fail_msg("%s: got %d '%s', want %d '%s'", path, rc, err.msg, bad_cases[i].code, want);
         assert_null(m);
         assert_null(s);
         assert_null(strchr(err.msg, '\n'));
@@ -540,8 +541,8 @@ static void test_earcut(void **state)
     static const double fan[] = {0, 0, 1, 0, 2, 0, 3, 0, 4, 0, 5, 0, 2, 4};
     check_earcut(fan, 7, 0);
     /* comb with teeth whose tips line up with a base vertex */
-    static const double comb[] = {0, 0, 6, 0, 6, 2, 5, 2, 5, 1, 4, 1, 4, 2, 3, 2,
-                                  3, 1, 2, 1, 2, 2, 1, 2, 1, 1, 0, 1};
+    static const double comb[] = {0, 0, 6, 0, 6, 2, 5, 2, 5, 1, 4, 1, 4, 2,
+                                  3, 2, 3, 1, 2, 1, 2, 2, 1, 2, 1, 1, 0, 1};
     check_earcut(comb, 14, 0);
     /* not simple: a bow tie, and a degenerate "polygon" */
     static const double bow[] = {0, 0, 1, 1, 1, 0, 0, 1};
@@ -569,7 +570,8 @@ static void test_earcut_random(void **state)
                 continue;
             int clash = 0; /* one vertex per direction from the centre */
             for (int k = 0; k < n; k++)
-                clash |= p[2 * k] * y - p[2 * k + 1] * x == 0 && p[2 * k] * x + p[2 * k + 1] * y > 0;
+                clash |=
+                    p[2 * k] * y - p[2 * k + 1] * x == 0 && p[2 * k] * x + p[2 * k + 1] * y > 0;
             if (clash) {
                 if (n > 0 && round % 7 == 0)
                     break; /* sometimes fewer vertices */
@@ -789,8 +791,8 @@ static void test_names(void **state)
     /* uniqueness across regions and boundaries, and fallbacks */
     nof_mesh *m = mesh2d(0);
     free((char *)m->boundaries[2].name);
-    m->boundaries[2].name = nof_strdup("oxide");     /* clashes with the region name */
-    m->eregion[0] = m->eregion[1] = 9;              /* a region without a table entry */
+    m->boundaries[2].name = nof_strdup("oxide"); /* clashes with the region name */
+    m->eregion[0] = m->eregion[1] = 9;           /* a region without a table entry */
     io_names nm;
     nof_error err = {0};
     assert_int_equal(io_names_build(m, &nm, &err), 0);
@@ -842,9 +844,9 @@ static void test_vtu_content(void **state)
     assert_non_null(strstr(s, "NumberOfPoints=\"6\" NumberOfCells=\"11\""));
     assert_non_null(
         strstr(s, "Name=\"delaunay_violation\" format=\"ascii\">\n0 0 0 0 0 0 0 0 1 1 1\n"));
+    assert_non_null(strstr(s, "Name=\"gmsh:physical\" format=\"ascii\">\n1 2 2 3 3 3 3 1 1 2 2\n"));
     assert_non_null(
-        strstr(s, "Name=\"gmsh:physical\" format=\"ascii\">\n1 2 2 3 3 3 3 1 1 2 2\n"));
-    assert_non_null(strstr(s, "Name=\"sub_contact\" NumberOfTuples=\"2\" format=\"ascii\">\n2 1\n"));
+        strstr(s, "Name=\"sub_contact\" NumberOfTuples=\"2\" format=\"ascii\">\n2 1\n"));
     /* cell layer = largest point layer: triangle (0 1 4) -> 0, (0 4 5) -> 0 */
     assert_non_null(strstr(s, "<CellData>"));
     free(s);
@@ -901,10 +903,10 @@ static void test_general_facets(void **state)
           "9 0.5 0.5 2\n10 1.5 0.5 2\n11 1.5 1.5 2\n12 0.5 1.5 2\n"
           "13 0.5 0 0.5\n14 1.5 0 0.5\n15 1.5 0 1.5\n16 0.5 0 1.5\n"
           "7 1\n"
-          "2 0 1\n4 1 2 3 4\n2 1 3\n"             /* bottom with a diagonal segment */
+          "2 0 1\n4 1 2 3 4\n2 1 3\n"                     /* bottom with a diagonal segment */
           "2 1 2\n4 5 6 7 8\n4 9 10 11 12\n1 1.0 1.0 2\n" /* top with a window */
-          "1 0 3\n4 9 10 11 12\n"                  /* the window */
-          "2 0 1\n4 1 2 6 5\n4 13 14 15 16\n"     /* front with a constraint square */
+          "1 0 3\n4 9 10 11 12\n"                         /* the window */
+          "2 0 1\n4 1 2 6 5\n4 13 14 15 16\n"             /* front with a constraint square */
           "1 0 1\n4 2 3 7 6\n1 0 1\n4 3 4 8 7\n1 0 1\n4 4 1 5 8\n"
           "0\n1\n1 1 1 1 1 -1\n",
           f);
@@ -933,7 +935,8 @@ static void test_general_facets(void **state)
             c[2] = u[0] * w[1] - u[1] * w[0];
             a += 0.5 * sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
             for (int i = 0; i < 3; i++)
-                diagonal |= (v[i] == 0 && v[(i + 1) % 3] == 2) || (v[i] == 2 && v[(i + 1) % 3] == 0);
+                diagonal |=
+                    (v[i] == 0 && v[(i + 1) % 3] == 2) || (v[i] == 2 && v[(i + 1) % 3] == 0);
         }
         assert_true(fabs(a - area[k]) < 1e-12);
         if (k == 0)
@@ -954,7 +957,8 @@ static void test_general_facets(void **state)
           f);
     fclose(f);
     assert_int_equal(nof_read_geometry(tmp_path("open.poly"), &m, NULL, &err), NOF_EGEOM);
-    assert_non_null(strstr(err.msg, "open.poly:17: edge 9-10 of facet 2 belongs to no other facet"));
+    assert_non_null(
+        strstr(err.msg, "open.poly:17: edge 9-10 of facet 2 belongs to no other facet"));
 }
 
 /* A .node/.ele pair as geometry input, with its sidecar. */
@@ -1090,8 +1094,7 @@ static int brute_bad_pair(const long long (*p)[2], const int *s, const int *t)
     long long d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
     if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
         return 1;
-    return on_segment(a, b, c) || on_segment(a, b, d) || on_segment(c, d, a) ||
-           on_segment(c, d, b);
+    return on_segment(a, b, c) || on_segment(a, b, d) || on_segment(c, d, a) || on_segment(c, d, b);
 }
 
 /* The sweep finds exactly the inputs that have a crossing, overlap or vertex on a
