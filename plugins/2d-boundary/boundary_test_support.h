@@ -12,6 +12,7 @@
 
 #include <noffset/noffset.h>
 
+#include "2d-boundary_grid.h"
 #include "host/host.h"
 #include "loader/loader.h"
 #include "mesh/mesh.h"
@@ -283,6 +284,140 @@ static inline double support_partner_offset(const nof_mesh *m, int from, int to,
     if (count)
         *count = n;
     return worst;
+}
+
+/* 2d-boundary's work done with the shared engine, for tests of the later stages: hglob
+ * caps, then balancing.  p is the plugin whose stage context is used.  0 or an error. */
+static inline int support_discretise(const nof_plugin *p, nof_mesh *m, const char *sizing)
+{
+    nof_error err = {0};
+    nof_stage *st = nof_stage_create(p, NULL, sizing, m, &err);
+    if (!st)
+        return err.code ? err.code : NOF_EINVAL;
+    boundary_grid g;
+    int rc = boundary_grid_init(&g, nof_host_get(), st, m, 100000000);
+    if (rc == 0)
+        rc = boundary_grid_load_hglob(&g, "test");
+    if (rc == 0)
+        rc = boundary_grid_enforce_caps(&g);
+    if (rc == 0)
+        rc = boundary_grid_balance(&g);
+    if (rc == 0)
+        rc = boundary_grid_finish(&g);
+    boundary_grid_free(&g);
+    nof_stage_destroy(st);
+    return rc;
+}
+
+/* ---- random rectilinear layouts: nx x ny cells (up to 5 x 5) with region ids 1..3;
+ * every cell side between different regions (or the outside) is a segment with marker
+ * support_pair_marker(left, right) (0 = outside), named "b<marker>"; regions "r1".."r3".
+ * Deterministic pseudo-random numbers (one LCG per test program). */
+
+static uint64_t support_rng_state = 0x2d0b0a9d5eedULL;
+
+static inline double support_uniform(void)
+{
+    support_rng_state = support_rng_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(support_rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static inline int support_below(int n) { return (int)(support_uniform() * n) % n; }
+
+/* 10^[lo, hi] */
+static inline double support_log_uniform(double lo, double hi)
+{
+    return pow(10, lo + (hi - lo) * support_uniform());
+}
+
+static inline int support_pair_marker(int a, int b) /* a, b in 0..3, 0 = outside */
+{
+    return a < b ? 1 + 4 * a + b : 1 + 4 * b + a;
+}
+
+typedef struct support_layout {
+    int nx, ny;
+    double x[6], y[6];
+    int cell[5][5]; /* region id 1..3 */
+} support_layout;
+
+static inline int support_cell_region(const support_layout *L, int i, int j)
+{
+    return i < 0 || j < 0 || i >= L->nx || j >= L->ny ? NOF_NONE : L->cell[i][j];
+}
+
+static inline nof_mesh *support_layout_mesh(const support_layout *L)
+{
+    nof_mesh *m = nof_mesh_new(2);
+    if (!m)
+        return NULL;
+    nof_idx id[6][6];
+    for (int i = 0; i <= L->nx; i++)
+        for (int j = 0; j <= L->ny; j++)
+            id[i][j] = NOF_NONE;
+    /* edges between cells of different regions (or the outside) */
+    for (int dir = 0; dir < 2; dir++)
+        for (int i = 0; i <= L->nx; i++)
+            for (int j = 0; j <= L->ny; j++) {
+                /* dir 0: horizontal edge (i,j)-(i+1,j): below cell (i,j-1), above (i,j)
+                 * dir 1: vertical edge (i,j)-(i,j+1): left cell (i-1,j), right (i,j) */
+                if ((dir == 0 && i == L->nx) || (dir == 1 && j == L->ny))
+                    continue;
+                const int p = dir == 0 ? support_cell_region(L, i, j) : support_cell_region(L, i - 1, j);
+                const int q =
+                    dir == 0 ? support_cell_region(L, i, j - 1) : support_cell_region(L, i, j);
+                if (p == q)
+                    continue;
+                const int ia = i, ja = j, ib = dir == 0 ? i + 1 : i, jb = dir == 0 ? j : j + 1;
+                nof_idx v[2];
+                const int ij[2][2] = {{ia, ja}, {ib, jb}};
+                for (int k = 0; k < 2; k++) {
+                    nof_idx *slot = &id[ij[k][0]][ij[k][1]];
+                    if (*slot == NOF_NONE) {
+                        const double xy[2] = {L->x[ij[k][0]], L->y[ij[k][1]]};
+                        if (nof_mesh_add_point(m, xy, NOF_LAYER_NONE, NOF_NONE,
+                                               NOF_PF_INPUT | NOF_PF_BOUNDARY, slot))
+                            goto fail;
+                    }
+                    v[k] = *slot;
+                }
+                /* a -> b runs +x (dir 0: left side is above = p) or +y (dir 1: left side
+                 * is x smaller = p) */
+                const int mk = support_pair_marker(p == NOF_NONE ? 0 : p, q == NOF_NONE ? 0 : q);
+                if (nof_mesh_add_boundary(m, v, mk, p, q, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL))
+                    goto fail;
+            }
+    char name[32];
+    for (int r = 1; r <= 3; r++) {
+        snprintf(name, sizeof name, "r%d", r);
+        if (nof_mesh_add_region(m, r, name, r == 2 ? "Oxide" : "Silicon"))
+            goto fail;
+    }
+    for (int a = 0; a <= 3; a++)
+        for (int b = a + 1; b <= 3; b++) {
+            snprintf(name, sizeof name, "b%d", support_pair_marker(a, b));
+            if (nof_mesh_add_boundary_info(m, support_pair_marker(a, b), name,
+                                           a ? NOF_BK_INTERFACE : NOF_BK_ARTIFICIAL))
+                goto fail;
+        }
+    return m;
+fail:
+    nof_mesh_free(m);
+    return NULL;
+}
+
+static inline void support_random_layout(support_layout *L)
+{
+    L->nx = 1 + support_below(4);
+    L->ny = 1 + support_below(4);
+    L->x[0] = L->y[0] = 0;
+    for (int i = 1; i <= L->nx; i++)
+        L->x[i] = L->x[i - 1] + support_log_uniform(-3, 0);
+    for (int j = 1; j <= L->ny; j++)
+        L->y[j] = L->y[j - 1] + support_log_uniform(-3, 0);
+    for (int i = 0; i < L->nx; i++)
+        for (int j = 0; j < L->ny; j++)
+            L->cell[i][j] = 1 + support_below(3);
 }
 
 #endif

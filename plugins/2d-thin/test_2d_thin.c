@@ -8,7 +8,6 @@
 #include <cmocka.h>
 
 #include "../2d-boundary/boundary_test_support.h"
-#include "../2d-boundary/2d-boundary_grid.h"
 #include "2d-thin_match.h"
 
 const nof_plugin *nof_plugin_entry(void);
@@ -84,17 +83,7 @@ static double arc_target(double x, double p)
 /* 2d-boundary's job, done with the shared engine: hglob caps and balance. */
 static void discretise(nof_mesh *m, const char *sizing)
 {
-    nof_error err = {0};
-    nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
-    assert_non_null(st);
-    boundary_grid g;
-    assert_int_equal(boundary_grid_init(&g, nof_host_get(), st, m, 1000000), 0);
-    assert_int_equal(boundary_grid_load_hglob(&g, "test"), 0);
-    assert_int_equal(boundary_grid_enforce_caps(&g), 0);
-    assert_int_equal(boundary_grid_balance(&g), 0);
-    assert_int_equal(boundary_grid_finish(&g), 0);
-    boundary_grid_free(&g);
-    nof_stage_destroy(st);
+    assert_int_equal(support_discretise(nof_plugin_entry(), m, sizing), 0);
 }
 
 static const char *thin_sizing =
