@@ -23,7 +23,12 @@
 #include "io/io_internal.h"
 #include "mesh/mesh.h"
 
-#define GEOMETRY_DIR "/work/shared/geometry"
+/* the shared geometries, next to the repository (override: NOF_GEOMETRY_DIR) */
+static const char *geometry_dir(void)
+{
+    const char *d = getenv("NOF_GEOMETRY_DIR");
+    return d ? d : "../shared/geometry";
+}
 #define BAD_DIR "tests/data/bad"
 
 static char tmpdir[256];
@@ -321,7 +326,7 @@ static nof_mesh *write_read(const nof_mesh *m, const char *name, int32_t fmt, in
 static void test_shared_geometries(void **state)
 {
     (void)state;
-    DIR *d = opendir(GEOMETRY_DIR);
+    DIR *d = opendir(geometry_dir());
     assert_non_null(d);
     struct dirent *e;
     int loaded = 0;
@@ -330,7 +335,7 @@ static void test_shared_geometries(void **state)
         if (n < 6 || strcmp(e->d_name + n - 5, ".poly") != 0)
             continue;
         char path[600];
-        snprintf(path, sizeof path, "%s/%s", GEOMETRY_DIR, e->d_name);
+        snprintf(path, sizeof path, "%s/%s", geometry_dir(), e->d_name);
         nof_mesh *m = NULL;
         cJSON *sugg = NULL;
         nof_plc_facets *pf = NULL;
