@@ -1,0 +1,97 @@
+#!/bin/sh
+# Randomized end-to-end suite of the complete 2D flow (pipelines/2d-noffset.json) on
+# generated device-like geometries (tests/e2e/2d-random-geometry.py: planar stacks,
+# round-bottom trenches, LOCOS-like beaks, thin oxides on arcs, blocks with corners, with
+# random hloc / factor / maxlevel / hglob / maxedgelength).  Every case must
+#   - run (the pipeline's own exact check requires a BMCDT),
+#   - pass the independent verifier (/work/shared/tools/verify/verify.py) with no
+#     negative Box coupling,
+#   - leave nothing unrefined in 2d-refine (edge lengths, angles) within its budget.
+# It prints the median first-layer anisotropy and the fraction of front edges kept.
+#   NOF_E2E_2D_COUNT  number of geometries (default 500; 50 with NOF_TEST_QUICK)
+#   NOF_E2E_2D_FIRST  first geometry number (default 0): a failing case is gen-<k>
+#   NOF_E2E_2D_KEEP   keep the work folder (its path is printed)
+set -u
+BUILD=${BUILD:-build}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+noffset="$top/$BUILD/bin/noffset"
+verify=/work/shared/tools/verify
+if [ -n "${NOF_TEST_QUICK:-}" ]; then N=${NOF_E2E_2D_COUNT:-50}; else N=${NOF_E2E_2D_COUNT:-500}; fi
+first=${NOF_E2E_2D_FIRST:-0}
+if [ ! -x /usr/bin/python3 ] || [ ! -f "$verify/verify.py" ]; then
+    echo "FAIL 2d-random: needs /usr/bin/python3 and $verify/verify.py"
+    exit 1
+fi
+tmp=$(mktemp -d)
+if [ -n "${NOF_E2E_2D_KEEP:-}" ]; then echo "work folder: $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
+/usr/bin/python3 "$top/tests/e2e/2d-random-geometry.py" "$tmp" "$first" "$N" || {
+    echo "FAIL 2d-random: geometry generator"
+    exit 1
+}
+fail=0
+start=$(date +%s)
+k=$first
+last=$((first + N))
+while [ "$k" -lt "$last" ]; do
+    if ! timeout 120 "$noffset" run "$top/pipelines/2d-noffset.json" -i "$tmp/gen-$k.poly" \
+        -o "$tmp/gen-$k.msh" --format msh22 --report "$tmp/gen-$k.report.json" -q \
+        >"$tmp/gen-$k.log" 2>&1; then
+        echo "FAIL gen-$k: $(tail -n 1 "$tmp/gen-$k.log")"
+        fail=$((fail + 1))
+    fi
+    k=$((k + 1))
+done
+echo "pipelines: $N geometries in $(( $(date +%s) - start )) s, $fail failed"
+/usr/bin/python3 - "$tmp" "$first" "$N" "$verify" <<'EOF' || fail=$((fail + 1))
+import contextlib, io, json, os, statistics, sys
+tmp, first, n, vdir = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+sys.path.insert(0, vdir)
+import verify  # the independent verifier, run in this one process for all meshes
+bad, aniso, kept, points = 0, [], [], []
+for k in range(first, first + n):
+    msh, rep = f"{tmp}/gen-{k}.msh", f"{tmp}/gen-{k}.report.json"
+    if not os.path.exists(msh):
+        continue  # already reported by the pipeline run
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        rc = verify.main([msh, "--summary-line"])
+    line = out.getvalue().strip()
+    if rc != 0 or "negbox=0" not in line:
+        print(f"FAIL gen-{k}: verify.py: {line}")
+        bad += 1
+    fig = {s["plugin"]: s.get("figures", {}) for s in json.load(open(rep))["stages"]}
+    r = fig.get("2d-refine", {})
+    left = {key: r.get(key, 0) for key in ("unrefined_long_triangles", "unrefined_obtuse_triangles",
+                                           "stopped_by_budget", "unsplittable_edges")}
+    if any(left.values()):
+        print(f"FAIL gen-{k}: 2d-refine left {left}")
+        bad += 1
+    b = fig.get("2d-bmcdt", {})
+    if b.get("front_edges"):
+        kept.append(b["front_edges_kept_fraction"])
+    points.append(json.load(open(rep))["mesh"].get("points", 0))
+    # first-layer anisotropy: the shared tool's median |e|/h per layered interface side
+    side = f"{tmp}/gen-{k}.json"
+    out = io.StringIO()
+    sys.argv = ["aniso2d.py", msh, side, "--min", "0"]
+    with contextlib.redirect_stdout(out):
+        import runpy
+        try:
+            runpy.run_path(f"{vdir}/aniso2d.py", run_name="__main__")
+        except SystemExit:
+            pass
+    for row in out.getvalue().split("\n"):
+        parts = row.split()
+        if len(parts) == 4 and int(parts[3]) > 0:
+            aniso.append(float(parts[2]))
+med = lambda v: statistics.median(v) if v else float("nan")
+print(f"verified {n} meshes: {bad} failed; median points {med(points):.0f}; first-layer |e|/h "
+      f"median {med(aniso):.3g} (p10 {sorted(aniso)[len(aniso) // 10] if aniso else float('nan'):.3g}); "
+      f"front edges kept: median {med(kept):.3f}, min {min(kept) if kept else float('nan'):.3f}")
+sys.exit(1 if bad else 0)
+EOF
+if [ "$fail" -ne 0 ]; then
+    echo "FAIL 2d-random ($fail)"
+    exit 1
+fi
+echo "ok 2d-random"
