@@ -528,8 +528,9 @@ static int init_front(nf *g, int32_t r, int32_t *nfront)
         free(he);
         return rc;
     }
-    qsort(he, (size_t)nhe, sizeof *he, cmp_half_edge);
-    int32_t *edge_of = malloc((size_t)(nhe ? nhe : 1) * sizeof *edge_of);
+    if (nhe > 0)
+        qsort(he, (size_t)nhe, sizeof *he, cmp_half_edge);
+    int32_t *edge_of = malloc((nhe > 0 ? (size_t)nhe : 1) * sizeof *edge_of);
     if (!edge_of) {
         free(he);
         return NOF_ENOMEM;
@@ -1305,7 +1306,7 @@ static int cmp_lateral(const void *x, const void *y)
 static const lateral *find_lateral(const lateral *t, int32_t n, nof_idx a, nof_idx b)
 {
     lateral k = {a < b ? a : b, a < b ? b : a, 0, 0, 0, 0};
-    const lateral *r = bsearch(&k, t, (size_t)n, sizeof *t, cmp_lateral);
+    const lateral *r = n > 0 ? bsearch(&k, t, (size_t)n, sizeof *t, cmp_lateral) : NULL;
     return r;
 }
 
@@ -1415,7 +1416,8 @@ static int subdivide_cells(nf *g, slice_edge **se, int32_t *nse)
             lat[nlat++] = k;
         }
     }
-    qsort(lat, (size_t)nlat, sizeof *lat, cmp_lateral);
+    if (nlat > 0)
+        qsort(lat, (size_t)nlat, sizeof *lat, cmp_lateral);
     int32_t w = 0;
     for (int32_t i = 0; i < nlat; i++) {
         if (w > 0 && lat[w - 1].lo == lat[i].lo && lat[w - 1].hi == lat[i].hi) {

@@ -39,7 +39,7 @@ static int cmp_dedge(const void *x, const void *y)
 static dedge *find_dedge(dedge *t, int32_t n, nof_idx a, nof_idx b)
 {
     dedge k = {a, b, 0};
-    return bsearch(&k, t, (size_t)n, sizeof *t, cmp_dedge);
+    return n > 0 ? bsearch(&k, t, (size_t)n, sizeof *t, cmp_dedge) : NULL;
 }
 
 typedef struct vec {
@@ -97,8 +97,10 @@ static int void_half_edges(const nof_mesh *m, const input_elems *in, int32_t r, 
             rc = vpush(&dom, m->bverts[2 * j + 1], m->bverts[2 * j]);
     }
     if (!rc) {
-        qsort(el.d, (size_t)el.n, sizeof *el.d, cmp_dedge);
-        qsort(dom.d, (size_t)dom.n, sizeof *dom.d, cmp_dedge);
+        if (el.n > 0)
+            qsort(el.d, (size_t)el.n, sizeof *el.d, cmp_dedge);
+        if (dom.n > 0)
+            qsort(dom.d, (size_t)dom.n, sizeof *dom.d, cmp_dedge);
     }
     for (int32_t i = 0; i < el.n && !rc; i++) {
         dedge *e = &el.d[i];
@@ -113,7 +115,7 @@ static int void_half_edges(const nof_mesh *m, const input_elems *in, int32_t r, 
     for (int32_t i = 0; i < dom.n && !rc; i++)
         if (!dom.d[i].used)
             rc = vpush(out, dom.d[i].a, dom.d[i].b);
-    if (!rc)
+    if (!rc && out->n > 0)
         qsort(out->d, (size_t)out->n, sizeof *out->d, cmp_dedge);
     free(el.d);
     free(dom.d);
