@@ -484,6 +484,8 @@ static void test_random_grids(void **state)
         assert_int_equal(r.box_negative_interior, 0);
         assert_int_equal(r.measure_exact, 1);
         assert_int_equal(r.elements, 2 * k * k);
+        assert_int_equal(r.nregions, 1); /* a BMCDT: control volumes tile the region */
+        assert_true(fabs(r.regions[0].box_volume - (double)(k * k)) < 1e-9 * k * k);
         nof_check_report_free(&r);
         /* flip the diagonal of one square: exactly its two triangles violate */
         nof_idx t = 2 * (k * (k / 2) + k / 3);
@@ -506,6 +508,7 @@ static void test_random_grids(void **state)
         assert_int_equal(r.valid, 1);
         assert_int_equal(r.delaunay_elements, 2);
         assert_int_equal(r.box_negative_interior, 1);
+        assert_true(r.regions[0].box_volume > (double)(k * k) * (1 + 1e-12));
         assert_int_equal(r.bmcdt, 0);
         assert_true(r.flags[t] & NOF_CHECK_F_DELAUNAY);
         nof_check_report_free(&r);
@@ -717,6 +720,55 @@ static void test_3d_overlap_nested(void **state)
     nof_mesh_free(m);
 }
 
+/* k^3 Kuhn cubes: every tetrahedron has the 8 corners of its cube on its sphere */
+static void test_3d_kuhn_lattice(void **state)
+{
+    (void)state;
+    int k = quick() ? 3 : 8;
+    nof_mesh *m = nof_mesh_new(3);
+    assert_non_null(m);
+    for (int z = 0; z <= k; z++)
+        for (int y = 0; y <= k; y++)
+            for (int x = 0; x <= k; x++) {
+                double p[3] = {x, y, z};
+                assert_int_equal(nof_mesh_add_point(m, p, NOF_LAYER_NONE, NOF_NONE, 0, NULL), 0);
+            }
+    static const nof_idx path[6][2] = {{1, 2}, {2, 3}, {3, 7}, {7, 4}, {4, 5}, {5, 1}};
+    for (int z = 0; z < k; z++)
+        for (int y = 0; y < k; y++)
+            for (int x = 0; x < k; x++) {
+                nof_idx c[8];
+                for (int q = 0; q < 8; q++)
+                    c[q] = (nof_idx)(((z + (int)cube[q][2]) * (k + 1) + y + (int)cube[q][1]) *
+                                         (k + 1) + x + (int)cube[q][0]);
+                for (int q = 0; q < 6; q++) {
+                    nof_idx t[4] = {c[0], c[path[q][0]], c[path[q][1]], c[6]};
+                    if (nof_orient3d(m->xyz + 3 * t[0], m->xyz + 3 * t[1], m->xyz + 3 * t[2],
+                                     m->xyz + 3 * t[3]) < 0) {
+                        nof_idx sw = t[2];
+                        t[2] = t[3];
+                        t[3] = sw;
+                    }
+                    assert_int_equal(nof_mesh_add_element(m, t, x < k / 2 ? 1 : 2, NULL), 0);
+                }
+            }
+    nof_check_report r;
+    run(m, NULL, &r);
+    assert_int_equal(r.valid, 1);
+    assert_int_equal(r.delaunay, 1);
+    assert_int_equal(r.boundary_spheres, 1);
+    assert_int_equal(r.bmcdt, 1);
+    assert_true(r.cospherical_pairs > 0);
+    assert_true(r.interface_facets > 0);
+    assert_int_equal(r.box_negative_interior + r.box_negative_halves, 0);
+    assert_true(fabs(r.measure - (double)(k * k * k)) < 1e-9);
+    for (int32_t i = 0; i < r.nregions; i++) /* control volumes tile each region */
+        assert_true(fabs(r.regions[i].box_volume - r.regions[i].measure) <
+                    1e-9 * r.regions[i].measure);
+    nof_check_report_free(&r);
+    nof_mesh_free(m);
+}
+
 static void test_3d_random_kernel(void **state)
 {
     (void)state;
@@ -836,6 +888,7 @@ int main(void)
         cmocka_unit_test(test_3d_nondelaunay_pair),
         cmocka_unit_test(test_equatorial_violation),
         cmocka_unit_test(test_3d_overlap_nested),
+        cmocka_unit_test(test_3d_kuhn_lattice),
         cmocka_unit_test(test_3d_random_kernel),
         cmocka_unit_test(test_prism_cell),
         cmocka_unit_test(test_exact_accumulator),
