@@ -1163,6 +1163,78 @@ static void test_random_intersections(void **state)
     assert_true(found > rounds / 10 && found < rounds); /* both outcomes were exercised */
 }
 
+/* Closedness = no bridge: random subgraphs of unit grid edges (planar, no crossings)
+ * against a brute force that removes each edge and asks whether its ends stay connected. */
+static int connected_without(int nv, int ne, const int (*e)[2], int skip, int from, int to)
+{
+    int seen[64] = {0}, stack[64], sp = 0;
+    stack[sp++] = from;
+    seen[from] = 1;
+    while (sp) {
+        int v = stack[--sp];
+        if (v == to)
+            return 1;
+        for (int k = 0; k < ne; k++) {
+            if (k == skip || (e[k][0] != v && e[k][1] != v))
+                continue;
+            int w = e[k][0] == v ? e[k][1] : e[k][0];
+            if (!seen[w])
+                seen[w] = 1, stack[sp++] = w;
+        }
+    }
+    (void)nv;
+    return 0;
+}
+
+static void test_random_closedness(void **state)
+{
+    (void)state;
+    unsigned seed = 99;
+    int rounds = getenv("NOF_TEST_QUICK") ? 300 : 3000, closed = 0, open = 0;
+    for (int round = 0; round < rounds; round++) {
+        /* 4x4 grid points, the 24 unit edges each kept with probability 2/3 */
+        int e[24][2], ne = 0;
+        for (int y = 0; y < 4; y++)
+            for (int x = 0; x < 4; x++)
+                for (int dir = 0; dir < 2; dir++) {
+                    int x2 = x + (dir == 0), y2 = y + (dir == 1);
+                    if (x2 > 3 || y2 > 3)
+                        continue;
+                    seed = seed * 1103515245u + 12345u;
+                    if ((seed >> 16) % 3 == 0)
+                        continue;
+                    e[ne][0] = 4 * y + x, e[ne][1] = 4 * y2 + x2;
+                    ne++;
+                }
+        if (ne == 0)
+            continue;
+        nof_mesh *m = nof_mesh_new(2);
+        for (int i = 0; i < 16; i++) {
+            double x[2] = {i % 4, i / 4};
+            nof_mesh_add_point(m, x, 0, NOF_NONE, 0, NULL);
+        }
+        for (int k = 0; k < ne; k++) {
+            nof_idx v[2] = {e[k][0], e[k][1]};
+            nof_mesh_add_boundary(m, v, 1, NOF_NONE, NOF_NONE, 0, NULL);
+        }
+        int bridge = 0;
+        for (int k = 0; k < ne; k++)
+            bridge |= !connected_without(16, ne, (const int(*)[2])e, k, e[k][0], e[k][1]);
+        int lines[24];
+        for (int k = 0; k < 24; k++)
+            lines[k] = k + 1;
+        nof_error err = {0};
+        int rc = io_validate_pslg(m, "g", lines, lines, &err);
+        int reported = rc != 0 && (strstr(err.msg, "dangling") || strstr(err.msg, "separates"));
+        if (bridge != reported || (rc != 0 && !reported))
+            fail_msg("round %d: bridge %d, validator %d '%s'", round, bridge, rc, err.msg);
+        closed += !bridge;
+        open += bridge;
+        nof_mesh_free(m);
+    }
+    assert_true(closed > 10 && open > 10);
+}
+
 /* ---- helpers for tests/io/meshio.sh ---- */
 
 static int write_samples(const char *dir)
@@ -1224,6 +1296,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_earcut),
         cmocka_unit_test(test_random_intersections),
         cmocka_unit_test(test_earcut_random),
+        cmocka_unit_test(test_random_closedness),
         cmocka_unit_test(test_roundtrip_2d),
         cmocka_unit_test(test_roundtrip_3d),
         cmocka_unit_test(test_msh22_exact),
