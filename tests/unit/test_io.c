@@ -1192,7 +1192,7 @@ static void test_random_closedness(void **state)
     unsigned seed = 99;
     int rounds = getenv("NOF_TEST_QUICK") ? 300 : 3000, closed = 0, open = 0;
     for (int round = 0; round < rounds; round++) {
-        /* 4x4 grid points, the 24 unit edges each kept with probability 2/3 */
+        /* 4x4 grid points, the 24 unit edges each dropped with probability 1/3 or 1/8 */
         int e[24][2], ne = 0;
         for (int y = 0; y < 4; y++)
             for (int x = 0; x < 4; x++)
@@ -1201,7 +1201,7 @@ static void test_random_closedness(void **state)
                     if (x2 > 3 || y2 > 3)
                         continue;
                     seed = seed * 1103515245u + 12345u;
-                    if ((seed >> 16) % 3 == 0)
+                    if ((seed >> 16) % (round % 2 ? 3u : 8u) == 0)
                         continue;
                     e[ne][0] = 4 * y + x, e[ne][1] = 4 * y2 + x2;
                     ne++;
@@ -1232,7 +1232,7 @@ static void test_random_closedness(void **state)
         open += bridge;
         nof_mesh_free(m);
     }
-    assert_true(closed > 10 && open > 10);
+    assert_true(closed > rounds / 50 && open > rounds / 50); /* both outcomes exercised */
 }
 
 /* ---- helpers for tests/io/meshio.sh ---- */
