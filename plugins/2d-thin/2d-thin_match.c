@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "../2d-boundary/2d-boundary_grid.h"
+#include "2d-thin_index.h"
 
 void thin_totals_add(thin_totals *t, const thin_block_result *r)
 {
@@ -86,6 +87,9 @@ typedef struct block {
     double *cpar;
     nof_idx *cent;
     unsigned char *closed;
+    nof_idx *ent_k;      /* per entity: its slot k in cvert/cent when a target edge, else -1 */
+    int32_t *k_chain;    /* per slot k: its chain */
+    thin_edge_index ix;  /* all entities, for the local queries of image_of */
     /* per point: source image index or NOF_NONE */
     nof_idx *img_of;
     image *img;
@@ -113,6 +117,10 @@ static int32_t target_degree(const block *b, nof_idx v)
 
 static void free_chains(block *b)
 {
+    free(b->ent_k);
+    free(b->k_chain);
+    b->ent_k = NULL;
+    b->k_chain = NULL;
     free(b->voff);
     free(b->cvert);
     free(b->cpar);
@@ -190,6 +198,19 @@ static int build_chains(block *b)
             b->voff[++b->nchains] = nv;
         }
     free(used);
+    /* slot lookups for the spatial queries */
+    b->ent_k = malloc((size_t)(m->nb + 1) * sizeof *b->ent_k);
+    b->k_chain = malloc((size_t)(nv + 1) * sizeof *b->k_chain);
+    if (!b->ent_k || !b->k_chain)
+        return block_nomem(b);
+    for (nof_idx j = 0; j < m->nb; j++)
+        b->ent_k[j] = NOF_NONE;
+    for (int32_t c = 0; c < b->nchains; c++)
+        for (nof_idx k = b->voff[c]; k < b->voff[c + 1]; k++) {
+            b->k_chain[k] = c;
+            if (b->cent[k] != NOF_NONE)
+                b->ent_k[b->cent[k]] = k;
+        }
     return 0;
 }
 
@@ -213,12 +234,17 @@ static int parallel_enough(const block *b, const double *ts, const double *tt)
 
 /* Does the open segment pq cross a boundary edge other than those in `skip`? (exact
  * orientation signs of the floating end points) */
-static int crosses_boundary(const block *b, const double *p, const double *q, const nof_idx *skip,
-                            int nskip)
+static int crosses_boundary(block *b, const double *p, const double *q, const nof_idx *skip,
+                            int nskip, int *crosses)
 {
     const nof_mesh *m = b->m;
     const nof_predicates *pr = b->h->pred;
-    for (nof_idx j = 0; j < m->nb; j++) {
+    const double lo[2] = {fmin(p[0], q[0]), fmin(p[1], q[1])}, hi[2] = {fmax(p[0], q[0]), fmax(p[1], q[1])};
+    *crosses = 0;
+    if (thin_index_query(&b->ix, m, lo, hi))
+        return block_nomem(b);
+    for (size_t f = 0; f < b->ix.nfound; f++) {
+        const nof_idx j = b->ix.found[f];
         int skipped = 0;
         for (int k = 0; k < nskip; k++)
             skipped |= skip[k] == j;
@@ -230,29 +256,43 @@ static int crosses_boundary(const block *b, const double *p, const double *q, co
             continue;
         const double o1 = pr->orient2d(p, q, a), o2 = pr->orient2d(p, q, c);
         const double o3 = pr->orient2d(a, c, p), o4 = pr->orient2d(a, c, q);
-        if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
-            return 1;
+        if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) {
+            *crosses = 1;
+            return 0;
+        }
     }
     return 0;
 }
 
-/* The image of source point p, when B is thin and the faces are parallel there. */
-static int image_of(block *b, nof_idx p, image *out)
+/* The image of source point p, when B is thin and the faces are parallel there: *found
+ * = 1 and *out filled.  0 or an error code. */
+static int image_of(block *b, nof_idx p, image *out, int *found)
 {
     const nof_mesh *m = b->m;
     const double *xp = m->xyz + 2 * p;
+    const double r = b->tl->thickness;
     double best = HUGE_VAL;
-    for (int32_t c = 0; c < b->nchains; c++)
-        for (nof_idx e = 0; e < chain_edges(b, c); e++) {
-            const nof_idx k = b->voff[c] + e;
+    nof_idx best_k = NOF_NONE;
+    *found = 0;
+    const double lo[2] = {xp[0] - r, xp[1] - r}, hi[2] = {xp[0] + r, xp[1] + r};
+    if (thin_index_query(&b->ix, m, lo, hi))
+        return block_nomem(b);
+    for (size_t f = 0; f < b->ix.nfound; f++) {
+        const nof_idx k = b->ent_k[b->ix.found[f]];
+        if (k == NOF_NONE)
+            continue;
+        const int32_t c = b->k_chain[k];
+        const nof_idx e = k - b->voff[c];
+        {
             const double *xa = m->xyz + 2 * b->cvert[k], *xb = m->xyz + 2 * b->cvert[k + 1];
-            const double r = b->tl->thickness;
             if (fmin(xa[0], xb[0]) > xp[0] + r || fmax(xa[0], xb[0]) < xp[0] - r ||
                 fmin(xa[1], xb[1]) > xp[1] + r || fmax(xa[1], xb[1]) < xp[1] - r)
                 continue;
             double q[2];
             const double u = thin_closest_on_segment(xa, xb, xp, q), d = dist2d(xp, q);
-            if (d < best) {
+            /* ties: the first slot, as a scan in chain order would find it */
+            if (d < best || (d == best && k < best_k)) {
+                best_k = k;
                 best = d;
                 out->q[0] = q[0];
                 out->q[1] = q[1];
@@ -263,6 +303,7 @@ static int image_of(block *b, nof_idx p, image *out)
                 out->at = u == 0 ? k - b->voff[c] : u == 1 ? k + 1 - b->voff[c] : NOF_NONE;
             }
         }
+    }
     if (!(best < b->tl->thickness) || !(best > 0))
         return 0;
     out->src = p;
@@ -323,9 +364,11 @@ static int image_of(block *b, nof_idx p, image *out)
         for (int32_t i = 0; i < b->g.ninc[v] && nskip < 8; i++)
             skip[nskip++] = b->g.inc[v][i];
     }
-    if (crosses_boundary(b, xp, out->q, skip, nskip))
-        return 0;
-    return 1;
+    int crosses;
+    int rc = crosses_boundary(b, xp, out->q, skip, nskip, &crosses);
+    if (rc == 0 && !crosses)
+        *found = 1;
+    return rc;
 }
 
 static int cmp_image(const void *x, const void *y)
@@ -349,6 +392,13 @@ static int compute_images(block *b)
     if (!b->img || !b->img_of)
         return block_nomem(b);
     b->nimg = 0;
+    /* cells about the size of the queries (2 thickness) or of the edges */
+    double total = 0;
+    for (nof_idx j = 0; j < m->nb; j++)
+        total += boundary_grid_length(m, j);
+    thin_index_free(&b->ix);
+    if (thin_index_build(&b->ix, m, fmax(2 * b->tl->thickness, m->nb ? total / m->nb : 1)))
+        return block_nomem(b);
     for (nof_idx p = 0; p < m->np; p++) {
         b->img_of[p] = NOF_NONE;
         int on_source = 0, on_target = 0;
@@ -356,8 +406,13 @@ static int compute_images(block *b)
             on_source |= is_source(b, b->g.inc[p][i]);
             on_target |= is_target(b, b->g.inc[p][i]);
         }
-        if (on_source && !on_target && image_of(b, p, &b->img[b->nimg]))
-            b->nimg++;
+        int found = 0;
+        if (on_source && !on_target) {
+            int rc = image_of(b, p, &b->img[b->nimg], &found);
+            if (rc)
+                return rc;
+        }
+        b->nimg += found;
     }
     qsort(b->img, (size_t)b->nimg, sizeof *b->img, cmp_image);
     nof_idx n = 0;
@@ -997,6 +1052,7 @@ int thin_match_block(const nof_host *h, nof_stage *st, nof_mesh *m, const nof_th
     free_chains(&b);
     free(b.img);
     free(b.img_of);
+    thin_index_free(&b.ix);
     boundary_grid_free(&b.g);
     return rc;
 }
