@@ -530,7 +530,9 @@ static double urand(unsigned *s)
 }
 
 /* polygon star-shaped around the origin (angular gaps below pi keep the origin inside):
- * simple by construction */
+ * simple by construction.  The stress domains are such a polygon (region "outer") with
+ * none, one or two star-shaped islands (region "inner") inside its largest disc around
+ * the origin. */
 static int star(unsigned *s, int n, double rmin, double rmax, double (*v)[2])
 {
     double ang[64];
@@ -560,6 +562,10 @@ static void test_random_polygons_stress(void **state)
     int cases = getenv("NOF_TEST_QUICK") ? 60 : 1000;
     unsigned seed = 12345;
     static const char *const sides[4] = {"[]", "[\"outer\"]", "[\"inner\"]", "[\"outer\", \"inner\"]"};
+    static const char *const stress_keys[] = {"collapses", "terminated_lines", "corner_triangles",
+                                              "split_edges", "near_misses", "stopped_edges",
+                                              "cells", NULL};
+    double total[7] = {0};
     for (int k = 0; k < cases; k++) {
         double ov[64][2], iv[64][2];
         int no = star(&seed, 3 + (int)(urand(&seed) * 28), 0.4, 1.0, ov);
@@ -572,7 +578,9 @@ static void test_random_polygons_stress(void **state)
             if (dd < dmin)
                 dmin = dd;
         }
-        int ni = nested ? star(&seed, 3 + (int)(urand(&seed) * 20), 0.2 * dmin, 0.9 * dmin, iv) : 0;
+        /* one island around the origin, or two side by side, each star-shaped around
+         * its centre inside the disc of radius dmin */
+        int twin = nested && urand(&seed) < 0.3;
         nof_mesh *m = nof_mesh_new(2);
         nof_mesh_add_region(m, 1, "outer", "Silicon");
         nof_mesh_add_boundary_info(m, 1, "iface", NOF_BK_INTERFACE);
@@ -581,16 +589,25 @@ static void test_random_polygons_stress(void **state)
         for (int i = 0; i < no; i++)
             ids[i] = tu_point(m, ov[i][0], ov[i][1]);
         tu_loop(m, ids, no, 2, 1, NOF_NONE, 1 + (int)(urand(&seed) * 5));
-        if (nested) {
+        /* a seed of the outer region on the ray to vertex 0, beyond the islands' disc */
+        double r0 = hypot(ov[0][0], ov[0][1]), f0 = 0.5 * (dmin + r0) / r0;
+        double so[2] = {ov[0][0] * f0, ov[0][1] * f0};
+        nof_mesh_add_seed(m, so, 1);
+        if (nested)
             nof_mesh_add_region(m, 2, "inner", "Oxide");
+        for (int isl = 0; nested && isl < (twin ? 2 : 1); isl++) {
+            double cx = twin ? (isl ? 0.5 : -0.5) * dmin : 0, rmax = twin ? 0.45 * dmin : 0.9 * dmin;
+            int ni = star(&seed, 3 + (int)(urand(&seed) * 20), 0.2 * rmax, rmax, iv);
             for (int i = 0; i < ni; i++)
-                ids[i] = tu_point(m, iv[i][0], iv[i][1]);
+                ids[i] = tu_point(m, cx + iv[i][0], iv[i][1]);
             tu_loop(m, ids, ni, 1, 2, 1, 1 + (int)(urand(&seed) * 5));
+            double si[2] = {cx, 0};
+            nof_mesh_add_seed(m, si, 2);
         }
         double area = shoelace((const double (*)[2])ov, no);
         char sizing[1024];
         double hloc = 0.002 + 0.05 * urand(&seed), factor = 1.05 + 0.55 * urand(&seed);
-        int maxlevel = 1 + (int)(urand(&seed) * 12), tl = (int)(urand(&seed) * 5);
+        int maxlevel = 1 + (int)(urand(&seed) * 25), tl = (int)(urand(&seed) * 5);
         int sub = urand(&seed) < 0.3 ? (int)(urand(&seed) * 3) : 0;
         double mel = 0.05 + urand(&seed);
         snprintf(sizing, sizeof sizing,
@@ -601,12 +618,18 @@ static void test_random_polygons_stress(void **state)
                  hloc, factor, maxlevel, tl, sub, mel, urand(&seed) < 0.5 ? "[\"outer\"]" : "[]",
                  nested ? ", {\"boundary\": \"iface\", \"sides\": " : "",
                  nested ? sides[(int)(urand(&seed) * 4)] : "", nested ? "}" : "");
-        int ok = flow(m, NULL, sizing, area, NULL, NULL, 0);
+        double fig[7];
+        int ok = flow(m, NULL, sizing, area, stress_keys, fig, 0);
         if (!ok)
             fprintf(stderr, "stress case %d failed: %s\n", k, sizing);
+        for (int f = 0; f < 7; f++)
+            total[f] += fig[f];
         assert_true(ok);
         nof_mesh_free(m);
     }
+    /* the random cases exercise every rule */
+    for (int f = 0; f < 7; f++)
+        assert_true(total[f] > 0);
 }
 
 int main(void)
