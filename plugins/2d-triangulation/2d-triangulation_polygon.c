@@ -134,9 +134,9 @@ static double min_split_angle(const ctx *c, nof_idx fp, nof_idx f, nof_idx fn, n
 #define PARTNER_TRIES 48
 
 /* A position j of qv whose id can be joined to id `from` (cone fprev, from, fnext) by a
- * valid diagonal: the nearest one that makes no sliver angle, else the nearest valid one
- * (skipping r_self and its neighbours when qv is the polygon of `from`).  Returns j, -1
- * when none exists, -2 when out of memory. */
+ * valid diagonal: the nearest one that makes no sliver angle, else the valid one with the
+ * widest angle among the candidates tried (skipping r_self and its neighbours when qv is
+ * the polygon of `from`).  Returns j, -1 when none exists, -2 when out of memory. */
 static int32_t nearest_partner(ctx *c, nof_idx fprev, nof_idx from, nof_idx fnext,
                                const nof_idx *qv, int32_t qn, int32_t r_self)
 {
@@ -151,6 +151,7 @@ static int32_t nearest_partner(ctx *c, nof_idx fprev, nof_idx from, nof_idx fnex
             c->tried[j] = 1;
     }
     int32_t fallback = -1;
+    double fallback_angle = -1;
     for (int32_t tries = 0;; tries++) {
         int32_t best = -1;
         for (int32_t j = 0; j < qn; j++)
@@ -164,10 +165,13 @@ static int32_t nearest_partner(ctx *c, nof_idx fprev, nof_idx from, nof_idx fnex
         if (!(in_cone(c, fprev, from, fnext, w) && in_cone(c, wp, w, wn, from) &&
               diagonal_free(c, from, w)))
             continue;
-        if (min_split_angle(c, fprev, from, fnext, wp, w, wn) >= SLIVER_ANGLE)
+        double angle = min_split_angle(c, fprev, from, fnext, wp, w, wn);
+        if (angle >= SLIVER_ANGLE)
             return best;
-        if (fallback < 0)
+        if (angle > fallback_angle) {
             fallback = best;
+            fallback_angle = angle;
+        }
         if (tries >= PARTNER_TRIES)
             return fallback;
     }
