@@ -137,8 +137,21 @@ fi
 # meshes of shared 2D geometries made by the shipped isotropic pipeline, checked against
 # their geometry (noffset check --geometry / verify.py --pslg); skipped when the pipeline
 # cannot run in this tree
-pipe="$top/pipelines/2d-isotropic.json"
-for g in nmos locos corner-tests; do
+# (the anisotropic flow with normal offsetting is written here, so the test does not
+# depend on which flows are shipped)
+cat >"$tmp/noffset.json" <<'JSON'
+{"pipeline": "check-noffset", "dimension": 2,
+ "stages": [{"plugin": "2d-boundary"}, {"plugin": "2d-noffset"},
+            {"plugin": "2d-triangulation"}, {"plugin": "2d-bmcdt"}],
+ "outputs": [{"path": "{name}.msh", "format": "msh22"}]}
+JSON
+# the same without the Delaunisation stage: layer triangles that are usually not a BMCDT
+sed 's/, {"plugin": "2d-bmcdt"}//' "$tmp/noffset.json" >"$tmp/layers.json"
+for job in isotropic:nmos isotropic:locos isotropic:corner-tests noffset:thin-oxide \
+    noffset:trench-igbt layers:nmos layers:locos; do
+    flow=${job%%:*} g=${job#*:}
+    pipe="$top/pipelines/2d-isotropic.json"
+    [ $flow = isotropic ] || pipe="$tmp/$flow.json"
     poly="$top/../shared/geometry/$g.poly"
     [ -f "$pipe" ] && [ -f "$poly" ] || continue
     if "$NOFFSET" run "$pipe" -i "$poly" -o "$tmp/$g.msh" --format msh22 -q >/dev/null 2>&1; then
@@ -150,9 +163,9 @@ for g in nmos locos corner-tests; do
             ref=$?
         fi
         if [ "$got" -le 1 ] && { [ "$ref" = - ] || [ "$got" = "$ref" ]; }; then
-            echo "ok   pipeline-$g --geometry (noffset $got, verify.py $ref)"
+            echo "ok   $flow-$g --geometry (noffset $got, verify.py $ref)"
         else
-            echo "FAIL pipeline-$g --geometry (noffset $got, verify.py $ref)"
+            echo "FAIL $flow-$g --geometry (noffset $got, verify.py $ref)"
             sed 's/^/    | /' "$tmp/out" | head -n 12
             fails=$((fails + 1))
         fi
@@ -172,9 +185,9 @@ PYEOF
         "$NOFFSET" check "$tmp/$g-relabel.msh" --geometry "$poly" >"$tmp/out" 2>&1
         got=$?
         if [ $got = 1 ] && grep -q "^conformity:  FAIL" "$tmp/out"; then
-            echo "ok   pipeline-$g relabelled element fails conformity"
+            echo "ok   $flow-$g relabelled element fails conformity"
         else
-            echo "FAIL pipeline-$g relabelled element (noffset $got)"
+            echo "FAIL $flow-$g relabelled element (noffset $got)"
             sed 's/^/    | /' "$tmp/out" | head -n 6
             fails=$((fails + 1))
         fi
