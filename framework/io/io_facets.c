@@ -516,9 +516,226 @@ static int check_repeats(const char *path, const nof_plc_facets *pf, long base,
     return rc;
 }
 
+/* ---- facets that meet other than in shared edges and vertices (exact) ---- */
+
+static int sgn(double x)
+{
+    return (x > 0) - (x < 0);
+}
+
+/* A coordinate plane on which triangle t0 t1 t2 projects to a proper triangle: coplanar
+ * points keep their incidences there. */
+static int proper_axis(const double *t0, const double *t1, const double *t2)
+{
+    for (int ax = 2; ax >= 0; ax--) {
+        double a[2], b[2], c[2];
+        project(t0, ax, a);
+        project(t1, ax, b);
+        project(t2, ax, c);
+        if (nof_orient2d(a, b, c) != 0)
+            return ax;
+    }
+    return -1;
+}
+
+/* closed 2D segments ab and cd meet? */
+static int segs_meet_2d(const double *a, const double *b, const double *c, const double *d)
+{
+    int d1 = sgn(nof_orient2d(a, b, c)), d2 = sgn(nof_orient2d(a, b, d));
+    int d3 = sgn(nof_orient2d(c, d, a)), d4 = sgn(nof_orient2d(c, d, b));
+    if (d1 == 0 && d2 == 0) { /* collinear: overlapping ranges on an axis where they vary */
+        int k = (a[0] != b[0] || c[0] != d[0]) ? 0 : 1;
+        double lo1 = fmin(a[k], b[k]), hi1 = fmax(a[k], b[k]);
+        double lo2 = fmin(c[k], d[k]), hi2 = fmax(c[k], d[k]);
+        return lo1 <= hi2 && lo2 <= hi1;
+    }
+    return d1 * d2 <= 0 && d3 * d4 <= 0;
+}
+
+static int in_closed_tri_2d(const double *a, const double *b, const double *c, const double *x)
+{
+    int s = sgn(nof_orient2d(a, b, c));
+    return s * sgn(nof_orient2d(a, b, x)) >= 0 && s * sgn(nof_orient2d(b, c, x)) >= 0 &&
+           s * sgn(nof_orient2d(c, a, x)) >= 0;
+}
+
+/* closed segment q0 q1 meets closed triangle t0 t1 t2 (non-degenerate)? */
+static int seg_meets_tri(const double *q0, const double *q1, const double *t0, const double *t1,
+                         const double *t2)
+{
+    int o0 = sgn(nof_orient3d(t0, t1, t2, q0)), o1 = sgn(nof_orient3d(t0, t1, t2, q1));
+    if (o0 * o1 > 0)
+        return 0;
+    if (o0 == 0 && o1 == 0) {
+        int ax = proper_axis(t0, t1, t2);
+        double a[2], b[2], c[2], p[2], q[2];
+        project(t0, ax, a);
+        project(t1, ax, b);
+        project(t2, ax, c);
+        project(q0, ax, p);
+        project(q1, ax, q);
+        return in_closed_tri_2d(a, b, c, p) || in_closed_tri_2d(a, b, c, q) ||
+               segs_meet_2d(p, q, a, b) || segs_meet_2d(p, q, b, c) || segs_meet_2d(p, q, c, a);
+    }
+    /* the segment meets the plane in one point: inside the closed triangle? */
+    int s0 = sgn(nof_orient3d(q0, q1, t0, t1)), s1 = sgn(nof_orient3d(q0, q1, t1, t2)),
+        s2 = sgn(nof_orient3d(q0, q1, t2, t0));
+    return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
+}
+
+/* Does the ray from p through x lie in the closed cone from p spanned by a and b (a, b not
+ * collinear with p)?  The cone is the smaller angle apb. */
+static int in_cone(const double *p, const double *a, const double *b, const double *x)
+{
+    int s = sgn(nof_orient2d(p, a, b));
+    if (s * sgn(nof_orient2d(p, a, x)) < 0 || s * sgn(nof_orient2d(p, x, b)) < 0)
+        return 0;
+    /* on both sides' closed half-planes: x is in the cone or in the opposite one, which
+     * the sign of a direction dot product (exact: coordinate comparisons) does not give;
+     * x collinear with pa: same direction as a? */
+    if (nof_orient2d(p, a, x) == 0 && nof_orient2d(p, x, b) == 0)
+        return 0; /* x = p cannot happen: distinct vertices */
+    if (nof_orient2d(p, a, x) == 0) {
+        int k = p[0] != a[0] ? 0 : 1;
+        return (a[k] > p[k]) == (x[k] > p[k]);
+    }
+    if (nof_orient2d(p, x, b) == 0) {
+        int k = p[0] != b[0] ? 0 : 1;
+        return (b[k] > p[k]) == (x[k] > p[k]);
+    }
+    return 1; /* strictly inside both half-planes of a convex (< pi) angle: in the cone */
+}
+
+/* Do triangles u and v (of different facets) meet other than in their shared vertices
+ * (and the edge between two shared ones)? */
+static int tris_clash(const nof_mesh *m, const nof_idx *u, const nof_idx *v)
+{
+    const double *x = m->xyz;
+#define P(i) (x + 3 * (size_t)(i))
+    int su[3], sv[3], ns = 0; /* shared positions in u and v */
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++)
+            if (u[i] == v[k])
+                su[ns] = i, sv[ns] = k, ns++;
+    if (ns == 3)
+        return 1; /* the same triangle in two facets */
+    if (ns == 2) {
+        /* apexes c (of u) and d (of v) opposite the shared edge ab */
+        nof_idx a = u[su[0]], b = u[su[1]], c = u[3 - su[0] - su[1]], d = v[3 - sv[0] - sv[1]];
+        if (nof_orient3d(P(a), P(b), P(c), P(d)) != 0)
+            return 0; /* two planes through ab: they meet in ab only */
+        int ax = proper_axis(P(a), P(b), P(c));
+        double pa[2], pb[2], pc[2], pd[2];
+        project(P(a), ax, pa);
+        project(P(b), ax, pb);
+        project(P(c), ax, pc);
+        project(P(d), ax, pd);
+        return sgn(nof_orient2d(pa, pb, pc)) == sgn(nof_orient2d(pa, pb, pd));
+    }
+    if (ns == 1) {
+        /* shared p: the far edges decide (near p both are cones, and where they overlap
+         * beyond p the far edge of one meets the other triangle) */
+        int i = su[0], k = sv[0];
+        nof_idx p = u[i], a = u[(i + 1) % 3], b = u[(i + 2) % 3], c = v[(k + 1) % 3],
+                d = v[(k + 2) % 3];
+        if (nof_orient3d(P(p), P(a), P(b), P(c)) == 0 &&
+            nof_orient3d(P(p), P(a), P(b), P(d)) == 0) {
+            /* coplanar: the cones at p overlap beyond p iff a ray of one lies in the other */
+            int ax = proper_axis(P(p), P(a), P(b));
+            double q[5][2];
+            const nof_idx ids[5] = {p, a, b, c, d};
+            for (int j = 0; j < 5; j++)
+                project(P(ids[j]), ax, q[j]);
+            return in_cone(q[0], q[1], q[2], q[3]) || in_cone(q[0], q[1], q[2], q[4]) ||
+                   in_cone(q[0], q[3], q[4], q[1]) || in_cone(q[0], q[3], q[4], q[2]);
+        }
+        return seg_meets_tri(P(a), P(b), P(v[0]), P(v[1]), P(v[2])) ||
+               seg_meets_tri(P(c), P(d), P(u[0]), P(u[1]), P(u[2]));
+    }
+    for (int e = 0; e < 3; e++)
+        if (seg_meets_tri(P(u[e]), P(u[(e + 1) % 3]), P(v[0]), P(v[1]), P(v[2])) ||
+            seg_meets_tri(P(v[e]), P(v[(e + 1) % 3]), P(u[0]), P(u[1]), P(u[2])))
+            return 1;
+    return 0;
+#undef P
+}
+
+typedef struct tri_box {
+    double lo[3], hi[3];
+    nof_idx t;
+    int32_t f;
+} tri_box;
+
+static int tri_box_cmp(const void *x, const void *y)
+{
+    const tri_box *p = x, *q = y;
+    if (p->lo[0] != q->lo[0])
+        return p->lo[0] < q->lo[0] ? -1 : 1;
+    return (p->t > q->t) - (p->t < q->t);
+}
+
+/* Sweep over x; exact tests for triangles of different facets whose boxes overlap. */
+static int check_intersections(const char *path, const nof_mesh *m, const nof_plc_facets *pf,
+                               long base, const io_geom_lines *gl, nof_error *err)
+{
+    size_t n = (size_t)m->nb;
+    tri_box *b = nof_xrealloc_array(NULL, n, sizeof *b);
+    size_t *act = nof_xrealloc_array(NULL, n, sizeof *act);
+    if (!b || !act) {
+        free(b);
+        free(act);
+        return io_oom(path, err);
+    }
+    for (int32_t f = 0; f < pf->nfacets; f++)
+        for (nof_idx t = pf->tri_off[f]; t < pf->tri_off[f + 1]; t++) {
+            tri_box *q = &b[t];
+            q->t = t;
+            q->f = f;
+            for (int k = 0; k < 3; k++) {
+                q->lo[k] = HUGE_VAL;
+                q->hi[k] = -HUGE_VAL;
+            }
+            for (int i = 0; i < 3; i++)
+                for (int k = 0; k < 3; k++) {
+                    double c = m->xyz[3 * (size_t)m->bverts[3 * (size_t)t + i] + k];
+                    q->lo[k] = fmin(q->lo[k], c);
+                    q->hi[k] = fmax(q->hi[k], c);
+                }
+        }
+    qsort(b, n, sizeof *b, tri_box_cmp);
+    size_t nact = 0;
+    int rc = 0;
+    for (size_t i = 0; i < n && rc == 0; i++) {
+        size_t keep = 0;
+        for (size_t k = 0; k < nact; k++)
+            if (b[act[k]].hi[0] >= b[i].lo[0])
+                act[keep++] = act[k];
+        nact = keep;
+        for (size_t k = 0; k < nact && rc == 0; k++) {
+            const tri_box *p = &b[act[k]], *q = &b[i];
+            if (p->f == q->f || p->hi[1] < q->lo[1] || q->hi[1] < p->lo[1] ||
+                p->hi[2] < q->lo[2] || q->hi[2] < p->lo[2])
+                continue;
+            if (tris_clash(m, m->bverts + 3 * (size_t)p->t, m->bverts + 3 * (size_t)q->t)) {
+                int32_t f = p->f < q->f ? p->f : q->f, g = p->f < q->f ? q->f : p->f;
+                rc = nof_error_set(err, NOF_EGEOM,
+                                   "%s:%d: facet %ld intersects facet %ld (facets may meet "
+                                   "only in shared edges and vertices)",
+                                   path, gl->ent[pf->tri_off[g]], (long)g + base, (long)f + base);
+            }
+        }
+        act[nact++] = i;
+    }
+    free(b);
+    free(act);
+    return rc;
+}
+
 int io_check_plc(const char *path, const nof_mesh *m, const nof_plc_facets *pf, long base,
                  const io_geom_lines *gl, nof_error *err)
 {
     int rc = check_repeats(path, pf, base, gl, err);
+    if (rc == 0)
+        rc = check_intersections(path, m, pf, base, gl, err);
     return rc ? rc : check_closed(path, m, pf, base, gl, err);
 }

@@ -468,6 +468,15 @@ static const bad_case bad_cases[] = {
      "seed-on-segment.poly:14: region point 1 lies on segment 1"},
     {"hole-on-vertex.poly", NOF_EGEOM, "hole-on-vertex.poly:13: hole 1 lies on segment 2"},
     {"repeated-facet-3d.poly", NOF_EGEOM, "repeated-facet-3d.poly:24: facet 7 repeats facet 1"},
+    {"piercing-facet-3d.poly", NOF_EGEOM,
+     "piercing-facet-3d.poly:27: facet 7 intersects facet 2 (facets may meet only in shared "
+     "edges and vertices)"},
+    {"overlapping-facets-3d.poly", NOF_EGEOM,
+     "overlapping-facets-3d.poly:30: facet 7 intersects facet 2 (facets may meet only in "
+     "shared edges and vertices)"},
+    {"t-junction-3d.poly", NOF_EGEOM,
+     "t-junction-3d.poly:26: facet 5 intersects facet 2 (facets may meet only in shared "
+     "edges and vertices)"},
     {"open-surface-3d.poly", NOF_EGEOM,
      "open-surface-3d.poly:12: edge 1-4 of facet 1 belongs to no other facet (the surface is "
      "not closed)"},
@@ -966,6 +975,73 @@ static void test_general_facets(void **state)
         strstr(err.msg, "open.poly:17: edge 9-10 of facet 2 belongs to no other facet"));
 }
 
+/* Two stacked boxes sharing an interface facet load; two random cubes are refused exactly
+ * when their surfaces meet (closed boxes intersect and neither is strictly inside). */
+static void write_cubes(const char *name, const int *lo, const int *size, int ncubes)
+{
+    FILE *f = fopen(tmp_path(name), "w");
+    fprintf(f, "%d 3 0 0\n", 8 * ncubes);
+    for (int c = 0; c < ncubes; c++)
+        for (int i = 0; i < 8; i++)
+            fprintf(f, "%d %d %d %d\n", 8 * c + i + 1, lo[3 * c] + (i & 1) * size[c],
+                    lo[3 * c + 1] + ((i >> 1) & 1) * size[c],
+                    lo[3 * c + 2] + ((i >> 2) & 1) * size[c]);
+    static const int face[6][4] = {{1, 2, 4, 3}, {5, 6, 8, 7}, {1, 2, 6, 5},
+                                   {3, 4, 8, 7}, {1, 3, 7, 5}, {2, 4, 8, 6}};
+    fprintf(f, "%d 1\n", 6 * ncubes);
+    for (int c = 0; c < ncubes; c++)
+        for (int k = 0; k < 6; k++)
+            fprintf(f, "1 0 1\n4 %d %d %d %d\n", 8 * c + face[k][0], 8 * c + face[k][1],
+                    8 * c + face[k][2], 8 * c + face[k][3]);
+    fprintf(f, "0\n0\n");
+    fclose(f);
+}
+
+static void test_facet_intersections(void **state)
+{
+    (void)state;
+    FILE *f = fopen(tmp_path("boxes.poly"), "w");
+    fputs("14 3 0 0\n1 0 0 0\n2 2 0 0\n3 2 1 0\n4 0 1 0\n5 0 0 1\n6 2 0 1\n7 2 1 1\n"
+          "8 0 1 1\n9 1 0 1\n10 1 1 1\n11 0 0 2\n12 1 0 2\n13 1 1 2\n14 0 1 2\n12 1\n"
+          "1 0 1\n4 1 2 3 4\n1 0 2\n4 5 9 10 8\n1 0 1\n4 9 6 7 10\n1 0 1\n5 1 2 6 9 5\n"
+          "1 0 1\n4 2 3 7 6\n1 0 1\n5 3 4 8 10 7\n1 0 1\n4 4 1 5 8\n1 0 1\n4 11 12 13 14\n"
+          "1 0 1\n4 5 9 12 11\n1 0 1\n4 9 10 13 12\n1 0 1\n4 10 8 14 13\n1 0 1\n"
+          "4 8 5 11 14\n0\n0\n",
+          f);
+    fclose(f);
+    nof_mesh *m = NULL;
+    nof_error err = {0};
+    if (nof_read_geometry(tmp_path("boxes.poly"), &m, NULL, &err))
+        fail_msg("%s", err.msg);
+    nof_mesh_free(m);
+    unsigned seed = 4242;
+    int rounds = getenv("NOF_TEST_QUICK") ? 60 : 400, clash = 0;
+    for (int round = 0; round < rounds; round++) {
+        int lo[6] = {0, 0, 0}, size[2] = {4, 1 + round % 3};
+        for (int k = 0; k < 3; k++) {
+            seed = seed * 1103515245u + 12345u;
+            lo[3 + k] = (int)((seed >> 16) % 8) - 2;
+        }
+        int meet = 1, inside = 1; /* B is never larger than A */
+        for (int k = 0; k < 3; k++) {
+            int a0 = lo[k], a1 = lo[k] + size[0], b0 = lo[3 + k], b1 = lo[3 + k] + size[1];
+            meet &= b0 <= a1 && a0 <= b1;
+            inside &= a0 < b0 && b1 < a1;
+        }
+        int want_fail = meet && !inside;
+        write_cubes("cubes.poly", lo, size, 2);
+        nof_error_clear(&err);
+        int rc = nof_read_geometry(tmp_path("cubes.poly"), &m, NULL, &err);
+        if ((rc != 0) != want_fail)
+            fail_msg("round %d: cube at %d %d %d size %d: rc %d '%s'", round, lo[3], lo[4], lo[5],
+                     size[1], rc, err.msg);
+        if (rc == 0)
+            nof_mesh_free(m);
+        clash += want_fail;
+    }
+    assert_true(clash > rounds / 10 && clash < rounds);
+}
+
 /* A .node/.ele pair as geometry input, with its sidecar. */
 static void test_node_geometry(void **state)
 {
@@ -1307,6 +1383,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_vtu_content),
         cmocka_unit_test(test_svg),
         cmocka_unit_test(test_general_facets),
+        cmocka_unit_test(test_facet_intersections),
         cmocka_unit_test(test_node_geometry),
         cmocka_unit_test(test_bad_meshes),
         cmocka_unit_test(test_msh41_foreign),
