@@ -120,6 +120,53 @@ static int overlaps(const double *b, const double *q)
     return b[0] <= q[2] && b[1] <= q[3] && b[2] >= q[0] && b[3] >= q[1];
 }
 
+/* visits the subtree of node nd at depth `depth` with cell [clo, chi] */
+static int query_node(const noffset2d_adt *t, int32_t nd, int depth, const double *clo,
+                      const double *chi, const double *box,
+                      int (*visit)(void *ctx, int32_t item), void *ctx)
+{
+    double lo[4], hi[4];
+    for (int k = 0; k < 4; k++) {
+        lo[k] = clo[k];
+        hi[k] = chi[k];
+    }
+    for (;;) {
+        const adt_node *n = &t->node[nd];
+        if (overlaps(n->key, box)) {
+            int r = visit(ctx, n->item);
+            if (r)
+                return r;
+        }
+        int k = depth % 4;
+        double mid = 0.5 * (lo[k] + hi[k]);
+        /* the cell holds keys in [lo, hi]: a child is skipped when no key there can meet
+         * the box (only the upper half can fail on a minimum, the lower on a maximum) */
+        int32_t c0 = n->child[0], c1 = n->child[1];
+        if (k >= 2 && mid < box[k - 2])
+            c0 = -1;
+        if (k < 2 && mid > box[k + 2])
+            c1 = -1;
+        if (c0 >= 0 && c1 >= 0) {
+            double save = hi[k];
+            hi[k] = mid;
+            int r = query_node(t, c0, depth + 1, lo, hi, box, visit, ctx);
+            hi[k] = save;
+            if (r)
+                return r;
+        } else if (c0 >= 0) {
+            hi[k] = mid; /* the only child: descend in place */
+            nd = c0;
+            depth++;
+            continue;
+        }
+        if (c1 < 0)
+            return 0;
+        lo[k] = mid;
+        nd = c1;
+        depth++;
+    }
+}
+
 int noffset2d_adt_query(const noffset2d_adt *t, const double box[4],
                         int (*visit)(void *ctx, int32_t item), void *ctx)
 {
@@ -131,57 +178,10 @@ int noffset2d_adt_query(const noffset2d_adt *t, const double box[4],
         }
     if (t->n == 0)
         return 0;
-    /* depth-first with an explicit stack of (node, depth, cell) frames */
-    typedef struct frame {
-        int32_t node, depth;
-        double lo[4], hi[4];
-    } frame;
-    int32_t cap = 64, top = 0;
-    frame *st = malloc((size_t)cap * sizeof *st);
-    if (!st)
-        return NOF_ENOMEM;
-    st[0].node = 0;
-    st[0].depth = 0;
+    double lo[4], hi[4];
     for (int k = 0; k < 4; k++) {
-        st[0].lo[k] = t->lo[k];
-        st[0].hi[k] = t->hi[k];
+        lo[k] = t->lo[k];
+        hi[k] = t->hi[k];
     }
-    top = 1;
-    int r = 0;
-    while (top > 0 && !r) {
-        frame f = st[--top];
-        const adt_node *nd = &t->node[f.node];
-        if (overlaps(nd->key, box))
-            r = visit(ctx, nd->item);
-        int k = f.depth % 4;
-        double mid = 0.5 * (f.lo[k] + f.hi[k]);
-        /* push right first so the left subtree is visited first */
-        for (int side = 1; side >= 0 && !r; side--) {
-            int32_t c = nd->child[side];
-            if (c < 0)
-                continue;
-            frame g = f;
-            g.node = c;
-            g.depth = f.depth + 1;
-            if (side)
-                g.lo[k] = mid;
-            else
-                g.hi[k] = mid;
-            /* the cell holds keys in [g.lo, g.hi]: skip it when no key there can meet box */
-            if (g.lo[0] > box[2] || g.lo[1] > box[3] || g.hi[2] < box[0] || g.hi[3] < box[1])
-                continue;
-            if (top == cap) {
-                frame *ns = realloc(st, (size_t)(2 * cap) * sizeof *st);
-                if (!ns) {
-                    r = NOF_ENOMEM;
-                    break;
-                }
-                st = ns;
-                cap *= 2;
-            }
-            st[top++] = g;
-        }
-    }
-    free(st);
-    return r;
+    return query_node(t, 0, 0, lo, hi, box, visit, ctx);
 }
