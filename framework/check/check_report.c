@@ -174,6 +174,26 @@ cJSON *nof_check_report_json(const nof_check_report *r)
     return root;
 }
 
+/* the deepest few offenders of one kind, one line */
+static void print_worst(FILE *f, const char *what, const nof_check_offender *o, int32_t n)
+{
+    if (n <= 0)
+        return;
+    fprintf(f, "\n             worst %s:", what);
+    for (int32_t i = 0; i < n && i < 3; i++) {
+        fprintf(f, "%s", i ? ";" : "");
+        if (o[i].element != NOF_NONE)
+            fprintf(f, " element %d", (int)o[i].element);
+        if (o[i].a != NOF_NONE) {
+            fprintf(f, " (%d %d", (int)o[i].a, (int)o[i].b);
+            if (o[i].c != NOF_NONE)
+                fprintf(f, " %d", (int)o[i].c);
+            fprintf(f, ")");
+        }
+        fprintf(f, " holds point %d at depth %.3g", (int)o[i].point, o[i].depth);
+    }
+}
+
 void nof_check_report_print(const nof_check_report *r, FILE *f)
 {
     fprintf(f, "BMCDT:       %s (%dD, %lld points, %lld elements",
@@ -210,10 +230,12 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
                 (long long)r->wrong_region_elements, (long long)r->uncovered_seeds,
                 (long long)r->covered_holes);
     fprintf(f, "\ndelaunay:    %s", verdict(r->delaunay));
-    if (r->delaunay >= 0)
+    if (r->delaunay >= 0) {
         fprintf(f, "  violating elements %lld (pairs %lld), cospherical pairs %lld",
                 (long long)r->delaunay_elements, (long long)r->delaunay_pairs,
                 (long long)r->cospherical_pairs);
+        print_worst(f, "elements", r->delaunay_off, r->n_delaunay_off);
+    }
     fprintf(f, "\nboundary:    %s", verdict(r->boundary_spheres));
     if (r->boundary_spheres >= 0) {
         fprintf(f, "  %s violations %lld/%lld", r->dim == 2 ? "diametral" : "equatorial",
@@ -221,6 +243,8 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
         if (r->dim == 3)
             fprintf(f, ", feature edges %lld/%lld", (long long)r->feature_violations,
                     (long long)r->feature_edges);
+        print_worst(f, r->dim == 2 ? "edges" : "faces", r->boundary_off, r->n_boundary_off);
+        print_worst(f, "feature edges", r->feature_off, r->n_feature_off);
     }
     fprintf(f, "\nbox method:  %s", verdict(r->box_ok));
     if (r->box_ok >= 0) {
