@@ -34,15 +34,24 @@ static int bmcdt_run(const nof_host *h, nof_stage *st, nof_mesh *m)
                        "of the input", (long long)budget, (int)m->np);
     const nof_idx np0 = m->np;
     bmcdt_engine e;
+    double t0 = h->wtime();
     int rc = bmcdt_engine_init(&e, h, st, m, h->param_real(st, P_MARGIN), (nof_idx)budget);
+    double t1 = h->wtime();
     if (rc == 0)
         rc = bmcdt_engine_restore_all(&e);
+    double t2 = h->wtime();
     if (rc == 0)
         rc = bmcdt_engine_label(&e, m);
+    double t3 = h->wtime();
+    h->log(st, NOF_LOG_DEBUG, "2d-bmcdt: triangulation %.2f ms, BMCD %.2f ms, labels %.2f ms",
+           1e3 * (t1 - t0), 1e3 * (t2 - t1), 1e3 * (t3 - t2));
     nof_idx fronts = 0, kept = 0;
     if (rc == 0) {
         bmcdt_engine_front_kept(&e, m, &fronts, &kept);
+        double t4 = h->wtime();
         rc = bmcdt_engine_export(&e, m);
+        h->log(st, NOF_LOG_DEBUG, "2d-bmcdt: front count %.2f ms, export %.2f ms",
+               1e3 * (t4 - t3), 1e3 * (h->wtime() - t4));
     }
     if (rc == 0) {
         const bmcdt_counts *c = &e.counts;

@@ -24,6 +24,27 @@ static int push_pair(nof_idx **a, size_t *n, size_t *cap, nof_idx u, nof_idx v)
     return 0;
 }
 
+static int push_fresh(bmcdt_engine *e, nof_idx v)
+{
+    if (e->nfresh == e->frcap) {
+        size_t c = e->frcap ? 2 * e->frcap : 64;
+        nof_idx *p = realloc(e->fresh, c * sizeof *p);
+        if (!p)
+            return e->h->fail(e->st, NOF_ENOMEM, "out of memory");
+        e->fresh = p;
+        e->frcap = c;
+    }
+    e->fresh[e->nfresh++] = v;
+    return 0;
+}
+
+const nof_idx *bmcdt_engine_take_fresh(bmcdt_engine *e, size_t *n)
+{
+    *n = e->nfresh;
+    e->nfresh = 0;
+    return e->fresh;
+}
+
 static const double *xy_of(const bmcdt_engine *e, nof_idx v) { return e->k->vertex_xy(e->dt, v); }
 
 static int kernel_fail(bmcdt_engine *e, int rc, const char *what)
@@ -179,6 +200,7 @@ void bmcdt_engine_free(bmcdt_engine *e)
     free(e->layer);
     free(e->layer_split);
     free(e->queue);
+    free(e->fresh);
     free(e->given_up);
     memset(e, 0, sizeof *e);
 }
@@ -268,7 +290,7 @@ static int is_given_up(const bmcdt_engine *e, nof_idx a, nof_idx b)
 static int note_split(bmcdt_engine *e, nof_idx v, int32_t tag, int kinked)
 {
     int rc = grow_vertices(e);
-    if (rc)
+    if (rc || (rc = push_fresh(e, v)))
         return rc;
     e->counts.points++;
     e->counts.kinks += kinked;
@@ -615,7 +637,8 @@ int bmcdt_engine_place(bmcdt_engine *e, const double *xy, nof_idx from, int *wha
         return kernel_fail(e, rc, "inserting a refinement point");
     if (info.where == NOF_DT2_ON_VERTEX)
         return 0;
-    if ((rc = grow_vertices(e)) || (rc = queue_star(e, info.vertex)) || (rc = drain_queue(e)))
+    if ((rc = grow_vertices(e)) || (rc = push_fresh(e, info.vertex)) ||
+        (rc = queue_star(e, info.vertex)) || (rc = drain_queue(e)))
         return rc;
     *what = BMCDT_INSERTED;
     *vertex = info.vertex;

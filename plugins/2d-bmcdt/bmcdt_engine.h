@@ -67,6 +67,8 @@ typedef struct bmcdt_engine {
     nof_idx *given_up;      /* violated locked edges that could not be split */
     size_t ngiven_up, gcap;
 
+    nof_idx *fresh;         /* vertices added since the last bmcdt_engine_take_fresh */
+    size_t nfresh, frcap;
     int labelled;           /* triangle labels are region ids */
     bmcdt_counts counts;
     nof_dt2_cavity cav;
@@ -110,6 +112,10 @@ int bmcdt_engine_place(bmcdt_engine *e, const double *xy, nof_idx from, int *wha
  * when it was split. */
 int bmcdt_engine_split_edge(bmcdt_engine *e, nof_idx a, nof_idx b, const double *toward,
                             int *split);
+
+/* The vertices added (by any operation) since the last call, which empties the list:
+ * every triangle changed since then has one of them.  Borrowed until the next change. */
+const nof_idx *bmcdt_engine_take_fresh(bmcdt_engine *e, size_t *n);
 
 /* 1 when half-edge h is locked and its entity is a geometry segment. */
 int bmcdt_engine_is_geometry(const bmcdt_engine *e, nof_idx h);
