@@ -42,13 +42,16 @@
  * themselves are returned in *facets when facets != NULL, so a surface mesher can
  * re-triangulate each facet in its own plane.
  *
- * Validation (NOF_EPARSE for syntax, NOF_EGEOM for geometry): malformed lines, wrong
- * counts, ids out of range, NaN/inf coordinates, duplicate vertices (exact), zero-length
- * or repeated segments, crossing or overlapping segments, a vertex on a segment interior
- * (exact, sweep over x), unused vertices, and non-closed boundaries (2D: every segment
- * must lie on a cycle of the PSLG, i.e. no bridge, so it separates two faces; a dangling
- * end is the simplest bridge), markers or region ids missing from the sidecar, unknown
- * keys in the sidecar.
+ * Validation (NOF_EPARSE for syntax, NOF_EGEOM for geometry), all geometric tests exact:
+ * malformed lines, wrong counts, ids out of range, NaN/inf coordinates, duplicate vertices,
+ * unused vertices, markers or region ids missing from the sidecar, unknown keys in it;
+ * 2D: zero-length or repeated segments, crossing or overlapping segments, a vertex on a
+ * segment interior (sweep), a region or hole point on a segment, and non-closed
+ * boundaries: every segment must lie on a cycle of the PSLG (no bridge), so that it
+ * separates two faces; a dangling end is the simplest bridge;
+ * 3D: facet polygons that are not simple in their plane, repeated facets, facets meeting
+ * other than in shared edges and vertices (piercing, coplanar overlap, T-junctions), and
+ * a surface that is not closed (a triangle edge used once).
  */
 
 /* The facets of a 3D PLC in the order of the file. */
