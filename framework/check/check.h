@@ -76,8 +76,11 @@ typedef struct nof_check_region {
     int64_t elements;
     int64_t obtuse;             /* 2D: triangles with an angle > 90 degrees */
     double measure;             /* area / volume of its elements (float sum) */
-    double box_volume;          /* 2D: sum over edges of |dual diamond| clipped to region */
-    int64_t negative_halves;    /* 2D: edge/side diamonds with negative area in it */
+    double box_volume;          /* sum over edges of |coupling| |e|^2 / dim: the control
+                                 * volumes clipped to the region (= measure in a BMCDT) */
+    int64_t negative_halves;    /* edges / sides with a negative coupling in it */
+    double geometry_measure;    /* the region's area / volume from the geometry's
+                                 * segments / facets with known sides (NaN: unknown) */
 } nof_check_region;
 
 /* Anisotropy |e|/h of the elements standing on one interface / boundary.  The key is the

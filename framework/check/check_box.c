@@ -42,6 +42,42 @@ static int cmp_i32(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Each region's measure from the geometry: the exact sum over the segments / facets that
+ * bound it, oriented by the side it lies on (only when the sides are known). */
+static int region_geometry_measures(chk_ctx *c)
+{
+    nof_check_report *r = c->r;
+    const nof_mesh *g = c->o->geometry;
+    if (!g || !g->bregion || r->nregions == 0)
+        return 0;
+    int d = g->dim, known = 0;
+    chk_acc *acc = malloc((size_t)r->nregions * sizeof *acc);
+    if (!acc)
+        return NOMEM(c);
+    for (int k = 0; k < r->nregions; k++)
+        chk_acc_init(&acc[k]);
+    for (nof_idx j = 0; j < g->nb; j++)
+        for (int side = 0; side < 2; side++) {
+            int k = g->bregion[2 * j + side] == NOF_NONE
+                        ? -1
+                        : region_index(c, g->bregion[2 * j + side]);
+            if (k < 0)
+                continue;
+            known = 1;
+            const double *a = g->xyz + (size_t)d * g->bverts[(size_t)d * j];
+            const double *b = g->xyz + (size_t)d * g->bverts[(size_t)d * j + 1];
+            if (d == 2) /* left of a->b: counter-clockwise around the region */
+                chk_acc_add_cross2(&acc[k], a, b, side == 0 ? 1 : -1);
+            else /* the normal points into side 0: inward there */
+                chk_acc_add_triple3(&acc[k], a, b, g->xyz + 3 * (size_t)g->bverts[3 * (size_t)j + 2],
+                                    side == 0 ? -1 : 1);
+        }
+    for (int k = 0; k < r->nregions && known; k++)
+        r->regions[k].geometry_measure = chk_acc_value(&acc[k]) / (d == 2 ? 2.0 : 6.0);
+    free(acc);
+    return 0;
+}
+
 /* The table of regions present in the mesh, sorted by id (shared with the quality). */
 static int build_regions(chk_ctx *c)
 {
@@ -67,6 +103,11 @@ static int build_regions(chk_ctx *c)
     for (int k = 0; k < n; k++)
         r->regions[k].region = ids[k];
     free(ids);
+    for (int k = 0; k < n; k++)
+        r->regions[k].geometry_measure = NAN;
+    int rc = region_geometry_measures(c);
+    if (rc)
+        return rc;
     for (int64_t t = 0; t < c->nt; t++) {
         nof_check_region *g = &r->regions[region_index(c, c->treg[t])];
         g->elements++;

@@ -140,6 +140,7 @@ cJSON *nof_check_report_json(const nof_check_report *r)
         add_num(e, "region", g->region);
         add_num(e, "elements", (double)g->elements);
         add_num(e, "measure", g->measure);
+        add_num(e, "geometry_measure", g->geometry_measure);
         add_num(e, "box_volume", g->box_volume);
         add_num(e, "relative_difference",
                 g->measure != 0 ? (g->box_volume - g->measure) / g->measure : NAN);
@@ -255,8 +256,10 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
                 r->box_min_coupling);
         for (int32_t i = 0; i < r->nregions; i++) {
             const nof_check_region *g = &r->regions[i];
-            fprintf(f, "\n             region %d: measure %.12g, control volumes %.12g",
-                    (int)g->region, g->measure, g->box_volume);
+            fprintf(f, "\n             region %d: measure %.12g", (int)g->region, g->measure);
+            if (isfinite(g->geometry_measure))
+                fprintf(f, " (geometry %.12g)", g->geometry_measure);
+            fprintf(f, ", control volumes %.12g", g->box_volume);
         }
     }
     if (r->checks & NOF_CHECK_QUALITY) {

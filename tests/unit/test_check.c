@@ -335,6 +335,8 @@ static void test_conformity_to_geometry(void **state)
     assert_int_equal(r.conforming, 1);
     assert_int_equal(r.valid, 1);
     assert_true(fabs(r.geometry_measure - 1.0) < 1e-15);
+    assert_int_equal(r.nregions, 2);
+    assert_true(r.regions[0].geometry_measure == 0.5 && r.regions[1].geometry_measure == 0.5);
     nof_check_report_free(&r);
     /* wrong region ids */
     int32_t wrong[] = {1, 2, 2, 2};
