@@ -83,6 +83,53 @@ void pred_big_from_double(pred_big *r, double x, int lsb)
     trim(r);
 }
 
+/* x / 2^lsb as a magnitude below 2^117 when that fits, else 0 (*fits = 0). */
+static u128 small_integer(double x, int lsb, int *fits)
+{
+    uint64_t mant;
+    int exp;
+    if (x == 0.0)
+        return 0;
+    decompose(x, &mant, &exp);
+    int tz = __builtin_ctzll(mant);
+    int shift = exp + tz - lsb;
+    assert(shift >= 0);
+    if (shift > 63) {
+        *fits = 0;
+        return 0;
+    }
+    return (u128)(mant >> tz) << shift;
+}
+
+void pred_big_from_diff(pred_big *r, double x, double y, int lsb)
+{
+    int fits = 1;
+    u128 xm = small_integer(x, lsb, &fits), ym = small_integer(y, lsb, &fits);
+    if (!fits) {
+        pred_big t;
+        pred_big_from_double(r, x, lsb);
+        pred_big_from_double(&t, y, lsb);
+        pred_big_sub(r, r, &t);
+        return;
+    }
+    int xneg = x < 0.0, yneg = y < 0.0;
+    u128 m;
+    if (xneg != yneg) { /* |x - y| = |x| + |y| */
+        m = xm + ym;
+        r->neg = xneg;
+    } else if (xm >= ym) {
+        m = xm - ym;
+        r->neg = xneg;
+    } else {
+        m = ym - xm;
+        r->neg = !xneg;
+    }
+    r->limb[0] = (uint64_t)m;
+    r->limb[1] = (uint64_t)(m >> 64);
+    r->len = 2;
+    trim(r);
+}
+
 static int mag_cmp(const pred_big *a, const pred_big *b)
 {
     if (a->len != b->len)
@@ -166,6 +213,14 @@ void pred_big_mul(pred_big *r, const pred_big *a, const pred_big *b)
     }
     int n = a->len + b->len;
     assert(n <= PRED_BIG_LIMBS);
+    r->neg = a->neg != b->neg;
+    if (n == 2) { /* the common case of one-limb factors */
+        u128 t = (u128)a->limb[0] * b->limb[0];
+        r->limb[0] = (uint64_t)t;
+        r->limb[1] = (uint64_t)(t >> 64);
+        r->len = r->limb[1] ? 2 : 1;
+        return;
+    }
     memset(r->limb, 0, (size_t)n * sizeof r->limb[0]);
     for (int i = 0; i < a->len; i++) {
         uint64_t carry = 0, ai = a->limb[i];
@@ -177,7 +232,6 @@ void pred_big_mul(pred_big *r, const pred_big *a, const pred_big *b)
         r->limb[i + b->len] = carry;
     }
     r->len = n;
-    r->neg = a->neg != b->neg;
     trim(r);
 }
 

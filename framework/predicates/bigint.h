@@ -24,6 +24,8 @@ int pred_top_exponent(double x);
 
 /* r = x / 2^lsb, exact: x must be a multiple of 2^lsb (finite). */
 void pred_big_from_double(pred_big *r, double x, int lsb);
+/* r = (x - y) / 2^lsb, exact (x and y multiples of 2^lsb). */
+void pred_big_from_diff(pred_big *r, double x, double y, int lsb);
 /* r = a + b, r = a - b; r may be a or b. */
 void pred_big_add(pred_big *r, const pred_big *a, const pred_big *b);
 void pred_big_sub(pred_big *r, const pred_big *a, const pred_big *b);

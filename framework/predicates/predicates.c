@@ -38,15 +38,12 @@
 #define O2D_ERR_C ((9.0 + 64.0 * EPS) * EPS * EPS)
 
 #define ICC_ERR_A ((10.0 + 96.0 * EPS) * EPS * SLACK)
-#define ICC_ERR_B ((4.0 + 48.0 * EPS) * EPS)
-#define ICC_ERR_C ((44.0 + 576.0 * EPS) * EPS * EPS)
 
 #define O3D_ERR_A ((7.0 + 56.0 * EPS) * EPS * SLACK)
 #define O3D_ERR_B ((3.0 + 28.0 * EPS) * EPS)
 #define O3D_ERR_C ((26.0 + 288.0 * EPS) * EPS * EPS)
 
 #define ISP_ERR_A ((16.0 + 224.0 * EPS) * EPS * SLACK)
-#define ISP_ERR_B ((5.0 + 72.0 * EPS) * EPS)
 
 /* A straight-line program whose every monomial carries at most K roundings has error
  * <= gamma_K * permanent; with the permanent itself evaluated in floating point,
@@ -125,13 +122,6 @@ static int fit_for_expansions(double *x, int n, int degree, const coord_range *r
     return 1;
 }
 
-/* x - y as an integer in units of 2^lsb. */
-static void big_diff(pred_big *r, double x, double y, int lsb, pred_big *tmp)
-{
-    pred_big_from_double(r, x, lsb);
-    pred_big_from_double(tmp, y, lsb);
-    pred_big_sub(r, r, tmp);
-}
 
 /* r = a*b - c*d */
 static void big_det2(pred_big *r, const pred_big *a, const pred_big *b, const pred_big *c,
@@ -180,10 +170,10 @@ static double orient2d_approx(const double *a, const double *b, const double *c,
 static double orient2d_big(const double *x, int lsb, int s)
 {
     pred_big acx, acy, bcx, bcy, det, tmp;
-    big_diff(&acx, x[0], x[4], lsb, &tmp);
-    big_diff(&acy, x[1], x[5], lsb, &tmp);
-    big_diff(&bcx, x[2], x[4], lsb, &tmp);
-    big_diff(&bcy, x[3], x[5], lsb, &tmp);
+    pred_big_from_diff(&acx, x[0], x[4], lsb);
+    pred_big_from_diff(&acy, x[1], x[5], lsb);
+    pred_big_from_diff(&bcx, x[2], x[4], lsb);
+    pred_big_from_diff(&bcy, x[3], x[5], lsb);
     big_det2(&det, &acx, &bcy, &acy, &bcx, &tmp);
     return pred_big_approx(&det, 2L * (lsb - s));
 }
@@ -299,7 +289,7 @@ static double incircle_big(const double *x, int lsb, int s)
 {
     pred_big d[6], bc, ca, ab, lift, det, tmp, tmp2;
     for (int i = 0; i < 6; i++)
-        big_diff(&d[i], x[i], x[6 + i % 2], lsb, &tmp);
+        pred_big_from_diff(&d[i], x[i], x[6 + i % 2], lsb);
     /* d[0..5] = adx ady bdx bdy cdx cdy */
     big_det2(&bc, &d[2], &d[5], &d[4], &d[3], &tmp);
     big_det2(&ca, &d[4], &d[1], &d[0], &d[5], &tmp);
@@ -324,41 +314,28 @@ static double incircle_exact(const double *pa, const double *pb, const double *p
     int s = 0;
     if (fit_for_expansions(x, 8, 4, &r, &s)) {
         const double *a = x, *b = x + 2, *c = x + 4, *d = x + 6;
-        double permanent, amp;
-        incircle_approx(a, b, c, d, &permanent, &amp);
         double adx = a[0] - d[0], ady = a[1] - d[1];
         double bdx = b[0] - d[0], bdy = b[1] - d[1];
         double cdx = c[0] - d[0], cdy = c[1] - d[1];
-        double bc[4], ca[4], ab[4], adet[32], bdet[32], cdet[32], abdet[64], det_e[96];
-        int nbc = pred_exp_two_two_diff(bdx, cdy, cdx, bdy, bc);
-        int nca = pred_exp_two_two_diff(cdx, ady, adx, cdy, ca);
-        int nab = pred_exp_two_two_diff(adx, bdy, bdx, ady, ab);
-        double av[2] = {adx, ady}, bv[2] = {bdx, bdy}, cv[2] = {cdx, cdy};
-        int na = lift_times(nbc, bc, av, 2, adet);
-        int nb = lift_times(nca, ca, bv, 2, bdet);
-        int nc = lift_times(nab, ab, cv, 2, cdet);
-        int nabd = pred_exp_sum(na, adet, nb, bdet, abdet);
-        int n = pred_exp_sum(nabd, abdet, nc, cdet, det_e);
         double t[6] = {
             pred_exp_diff_tail(a[0], d[0], adx), pred_exp_diff_tail(a[1], d[1], ady),
             pred_exp_diff_tail(b[0], d[0], bdx), pred_exp_diff_tail(b[1], d[1], bdy),
             pred_exp_diff_tail(c[0], d[0], cdx), pred_exp_diff_tail(c[1], d[1], cdy)};
-        if (all_zero(t, 6))
+        /* with inexact differences the integer stage is faster than expansions with
+         * tail terms (measured: docs/predicates.md) */
+        if (all_zero(t, 6)) {
+            double bc[4], ca[4], ab[4], adet[32], bdet[32], cdet[32], abdet[64], det_e[96];
+            int nbc = pred_exp_two_two_diff(bdx, cdy, cdx, bdy, bc);
+            int nca = pred_exp_two_two_diff(cdx, ady, adx, cdy, ca);
+            int nab = pred_exp_two_two_diff(adx, bdy, bdx, ady, ab);
+            double av[2] = {adx, ady}, bv[2] = {bdx, bdy}, cv[2] = {cdx, cdy};
+            int na = lift_times(nbc, bc, av, 2, adet);
+            int nb = lift_times(nca, ca, bv, 2, bdet);
+            int nc = lift_times(nab, ab, cv, 2, cdet);
+            int nabd = pred_exp_sum(na, adet, nb, bdet, abdet);
+            int n = pred_exp_sum(nabd, abdet, nc, cdet, det_e);
             return pred_ldexp_keep_sign(pred_exp_top(n, det_e), -4L * s);
-        double det = pred_exp_estimate(n, det_e);
-        if (passes(det, ICC_ERR_B * permanent))
-            return pred_ldexp_keep_sign(det, -4L * s);
-        double adxt = t[0], adyt = t[1], bdxt = t[2], bdyt = t[3], cdxt = t[4], cdyt = t[5];
-        double bound = ICC_ERR_C * permanent + RESULT_ERR * fabs(det);
-        /* first-order terms of the tails: d(lift) * minor + lift * d(minor) */
-        det += ((adx * adx + ady * ady) * ((bdx * cdyt + cdy * bdxt) - (bdy * cdxt + cdx * bdyt)) +
-                2.0 * (adx * adxt + ady * adyt) * (bdx * cdy - bdy * cdx)) +
-               ((bdx * bdx + bdy * bdy) * ((cdx * adyt + ady * cdxt) - (cdy * adxt + adx * cdyt)) +
-                2.0 * (bdx * bdxt + bdy * bdyt) * (cdx * ady - cdy * adx)) +
-               ((cdx * cdx + cdy * cdy) * ((adx * bdyt + bdy * adxt) - (ady * bdxt + bdx * adyt)) +
-                2.0 * (cdx * cdxt + cdy * cdyt) * (adx * bdy - ady * bdx));
-        if (passes(det, bound))
-            return pred_ldexp_keep_sign(det, -4L * s);
+        }
     }
     return incircle_big(x, r.lsb + s, s);
 }
@@ -395,7 +372,7 @@ static double orient3d_big(const double *x, int lsb, int s)
 {
     pred_big d[9], minor, det, tmp, tmp2;
     for (int i = 0; i < 9; i++)
-        big_diff(&d[i], x[i], x[9 + i % 3], lsb, &tmp);
+        pred_big_from_diff(&d[i], x[i], x[9 + i % 3], lsb);
     /* d[3k + j] = coordinate j of point k minus that of the fourth point */
     det.len = 0;
     det.neg = 0;
@@ -507,7 +484,7 @@ static double insphere_big(const double *x, int lsb, int s)
 {
     pred_big d[12], minor[6], cof, lift, det, tmp, tmp2;
     for (int i = 0; i < 12; i++)
-        big_diff(&d[i], x[i], x[12 + i % 3], lsb, &tmp);
+        pred_big_from_diff(&d[i], x[i], x[12 + i % 3], lsb);
     /* d[3k + j]: coordinate j of point k (a, b, c, d) minus that of e.  The xy minors
      * m(p, q) = p.x q.y - q.x p.y for the pairs ab bc cd da ac bd. */
     static const int pair[6][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}, {1, 3}};
@@ -552,14 +529,15 @@ static double insphere_exact(const double *pa, const double *pb, const double *p
     int s = 0;
     if (fit_for_expansions(x, 15, 5, &r, &s)) {
         const double *e = x + 12;
-        double permanent, amp;
-        insphere_approx(x, x + 3, x + 6, x + 9, e, &permanent, &amp);
         double v[4][3], t[12];
         for (int k = 0; k < 4; k++)
             for (int j = 0; j < 3; j++) {
                 v[k][j] = x[3 * k + j] - e[j];
                 t[3 * k + j] = pred_exp_diff_tail(x[3 * k + j], e[j], v[k][j]);
             }
+        /* with inexact differences the integer stage is faster (docs/predicates.md) */
+        if (!all_zero(t, 12))
+            return insphere_big(x, r.lsb + s, s);
         static const int pair[6][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}, {1, 3}};
         double m[6][4];
         int nm[6];
@@ -586,11 +564,7 @@ static double insphere_exact(const double *pa, const double *pb, const double *p
         int nh0 = pred_exp_sum(npart[0], part[0], npart[1], part[1], half[0]);
         int nh1 = pred_exp_sum(npart[2], part[2], npart[3], part[3], half[1]);
         int n = pred_exp_sum(nh0, half[0], nh1, half[1], det_e);
-        if (all_zero(t, 12))
-            return pred_ldexp_keep_sign(pred_exp_top(n, det_e), -5L * s);
-        double det = pred_exp_estimate(n, det_e);
-        if (passes(det, ISP_ERR_B * permanent))
-            return pred_ldexp_keep_sign(det, -5L * s);
+        return pred_ldexp_keep_sign(pred_exp_top(n, det_e), -5L * s);
     }
     return insphere_big(x, r.lsb + s, s);
 }
@@ -613,8 +587,8 @@ static double diametral_big(int dim, const double *x, int lsb, int s)
     det.len = 0;
     det.neg = 0;
     for (int j = 0; j < dim; j++) {
-        big_diff(&qa, x[2 * dim + j], x[j], lsb, &tmp);
-        big_diff(&qb, x[2 * dim + j], x[dim + j], lsb, &tmp);
+        pred_big_from_diff(&qa, x[2 * dim + j], x[j], lsb);
+        pred_big_from_diff(&qb, x[2 * dim + j], x[dim + j], lsb);
         big_addmul(&det, -1, &qa, &qb, &tmp);
     }
     return pred_big_approx(&det, 2L * (lsb - s));
@@ -724,9 +698,9 @@ static double equatorial_big(const double *x, int lsb, int s)
     /* x: a b c q */
     pred_big p[3], u[3], v[3], w[3], uu, vv, pp, ww, pn, t1, t2, n, tmp, tmp2;
     for (int j = 0; j < 3; j++) {
-        big_diff(&p[j], x[9 + j], x[j], lsb, &tmp);
-        big_diff(&u[j], x[3 + j], x[j], lsb, &tmp);
-        big_diff(&v[j], x[6 + j], x[j], lsb, &tmp);
+        pred_big_from_diff(&p[j], x[9 + j], x[j], lsb);
+        pred_big_from_diff(&u[j], x[3 + j], x[j], lsb);
+        pred_big_from_diff(&v[j], x[6 + j], x[j], lsb);
     }
     for (int j = 0; j < 3; j++) {
         int j1 = (j + 1) % 3, j2 = (j + 2) % 3;

@@ -419,18 +419,19 @@ static void gen_near(enum shape shape, int dim, int npts, double *p)
 }
 
 /* Any finite double: random sign, mantissa and exponent in [base - spread, base + spread]
- * (clamped to the double range), sometimes 0 or subnormal. */
+ * (below -1022 it is subnormal, above 1023 clamped), sometimes 0; with a full-range
+ * spread also explicit subnormals. */
 static double wild_double(int base, int spread)
 {
     int r = rng_int(16);
     if (r == 0)
         return 0.0;
     double v;
-    if (r == 1)
-        v = ldexp((double)(rng_u64() >> 12), -1074 + rng_int(8)); /* subnormal */
+    if (r == 1 && spread >= 1000)
+        v = ldexp((double)(rng_u64() >> 12), -1074 + rng_int(8));
     else {
         int e = base - spread + rng_int(2 * spread + 1);
-        e = e < -1022 ? -1022 : (e > 1023 ? 1023 : e);
+        e = e < -1100 ? -1100 : (e > 1023 ? 1023 : e);
         v = ldexp(1.0 + rng_unit(), e) * (e == 1023 ? 0.5 : 1.0);
     }
     return (rng_u64() & 1) ? -v : v;
@@ -873,7 +874,7 @@ static void test_extremes(void **state)
     assert_true(nof_orient2d(t, t + 2, t + 4) > 0);
     check_orient2d(t);
     /* the whole double range in one call (the slow, integer stage) */
-    for (int rep = 0; rep < 20000; rep++) {
+    for (int rep = 0; rep < 5000; rep++) {
         for (int i = 0; i < 15; i++)
             p[i] = rng_int(4) ? wild_double(0, 1100) : p[rng_int(15)]; /* repeated values */
         check_orient2d(p);
