@@ -34,4 +34,10 @@ const nof_boundary_info *nof_mesh_boundary(const nof_mesh *m, int32_t marker);
 /* Signed area (2D) / volume (3D) of simplex t, in floating point (for reports). */
 double nof_mesh_element_measure(const nof_mesh *m, nof_idx t);
 
+
+
+/* Euclidean distance (floating point, for reports and tolerances) from q to boundary
+ * entity j of m: a segment in 2D, a triangle in 3D. */
+double nof_point_segment_distance2d(const nof_mesh *m, nof_idx j, const double *q);
+double nof_point_triangle_distance3d(const nof_mesh *m, nof_idx j, const double *q);
 #endif

@@ -409,8 +409,96 @@ static int check_passes(const nof_check_report *r, int require)
     }
 }
 
+/* Largest distance (float, for the report) of the vertices of the geometry entities of
+ * `now` from the entities of `from` with the same marker (segments / facet triangles). */
+static double one_sided_deviation(const nof_mesh *input, const nof_mesh *now)
+{
+    int d = now->dim;
+    double worst = 0;
+    for (nof_idx j = 0; j < now->nb; j++) {
+        if (!(now->bflags[j] & NOF_BF_GEOMETRY))
+            continue;
+        for (int v = 0; v < d; v++) {
+            const double *q = now->xyz + (size_t)d * now->bverts[(size_t)d * j + v];
+            double best = HUGE_VAL;
+            for (nof_idx i = 0; i < input->nb && best > 0; i++) {
+                if (input->bmarker[i] != now->bmarker[j] || !(input->bflags[i] & NOF_BF_GEOMETRY))
+                    continue;
+                double dist = d == 2 ? nof_point_segment_distance2d(input, i, q)
+                                     : nof_point_triangle_distance3d(input, i, q);
+                if (dist < best)
+                    best = dist;
+            }
+            if (best > worst && best < HUGE_VAL)
+                worst = best;
+        }
+    }
+    return worst;
+}
+
+/* Both ways: points moved off the input, and input corners cut off (a removed vertex). */
+static double geometry_deviation(const nof_mesh *input, const nof_mesh *now)
+{
+    double a = one_sided_deviation(input, now), b = one_sided_deviation(now, input);
+    return a > b ? a : b;
+}
+
+/* How far a boundary-grid stage may move the geometry: the largest thinlayer
+ * deviationdist (2D-Thin's deliberate change), else rounding only. */
+static double allowed_deviation(const nof_sizing *sz, const nof_mesh *m)
+{
+    nof_global_sizing g;
+    nof_sizing_global(sz, &g);
+    double lim = 0;
+    for (int32_t k = 0; k < g.nthinlayers; k++) {
+        nof_thinlayer t;
+        if (nof_sizing_thinlayer(sz, k, &t) == 0 && t.deviationdist > lim)
+            lim = t.deviationdist;
+    }
+    double ext = 0;
+    for (nof_idx i = 0; i < m->np; i++)
+        for (int k = 0; k < m->dim; k++)
+            if (fabs(m->xyz[(size_t)m->dim * i + k]) > ext)
+                ext = fabs(m->xyz[(size_t)m->dim * i + k]);
+    return lim + 1e-12 * ext;
+}
+
+/* The geometry the final check proves conformity to: the input, or, when a stage of the
+ * boundary-grid phase (the stages before any element exists) adapted it on purpose, the
+ * PSLG/PLC as that phase left it -- provided it stays within allowed_deviation of the
+ * input, which is checked and reported here. */
+typedef struct reference_geometry {
+    nof_mesh *input;     /* as read and prepared */
+    nof_mesh *current;   /* NULL while it is the input */
+    double deviation;    /* of current from input */
+    int stage;           /* the last stage that changed it, or -1 */
+} reference_geometry;
+
+static int snapshot_geometry(reference_geometry *rg, const nof_mesh *m, const nof_sizing *sz,
+                             int k, const char *label, cJSON *rs, nof_error *err)
+{
+    if (!rg->input || m->ne != 0 || m->ncell != 0)
+        return 0;
+    double dev = geometry_deviation(rg->input, m);
+    double lim = allowed_deviation(sz, rg->input);
+    cJSON_AddNumberToObject(rs, "geometry_deviation", dev);
+    if (dev > lim)
+        return nof_error_set(err, NOF_EALGO,
+                             "%s: moved the geometry by %g, more than allowed (%g: the largest "
+                             "thinlayer deviationdist)",
+                             label, dev, lim);
+    nof_mesh *c = nof_mesh_clone(m);
+    if (!c)
+        return NOF_ENOMEM;
+    nof_mesh_free(rg->current);
+    rg->current = c;
+    rg->deviation = dev;
+    rg->stage = k;
+    return 0;
+}
+
 static int run_stages(const nof_run_options *o, pipeline *p, nof_mesh *m, const nof_sizing *sz,
-                      cJSON *rstages, nof_error *err)
+                      reference_geometry *rg, cJSON *rstages, nof_error *err)
 {
     const nof_host *h = nof_host_get();
     for (int k = 0; k < p->nstages; k++) {
@@ -441,6 +529,10 @@ static int run_stages(const nof_run_options *o, pipeline *p, nof_mesh *m, const 
             st.figures = NULL;
         }
         cJSON_AddItemToArray(rstages, rs);
+        if ((rc = snapshot_geometry(rg, m, sz, k, label, rs, err))) {
+            nof_stage_fini(&st);
+            return rc;
+        }
         if (o->verbosity >= NOF_LOG_WARN)
             fprintf(stderr, "%-28s %9.2f ms  points %-9d elements %-9d cells %d\n", label,
                     1e3 * dt, m->np, m->ne, m->ncell);
@@ -452,7 +544,8 @@ static int run_stages(const nof_run_options *o, pipeline *p, nof_mesh *m, const 
 int nof_pipeline_run(const nof_run_options *o, nof_run_result *res, nof_error *err)
 {
     pipeline p = {0};
-    nof_mesh *m = NULL, *geometry = NULL;
+    nof_mesh *m = NULL;
+    reference_geometry rg = {.stage = -1};
     cJSON *suggested = NULL, *report = NULL;
     nof_sizing *sz = NULL;
     nof_check_report cr;
@@ -481,7 +574,7 @@ int nof_pipeline_run(const nof_run_options *o, nof_run_result *res, nof_error *e
     if ((rc = nof_prepare_geometry_named(m, p.input, err)))
         goto done;
     if (p.check_require != REQ_NONE || p.check_given)
-        if (!(geometry = nof_mesh_clone(m))) {
+        if (!(rg.input = nof_mesh_clone(m))) {
             rc = NOF_ENOMEM;
             goto done;
         }
@@ -491,8 +584,12 @@ int nof_pipeline_run(const nof_run_options *o, nof_run_result *res, nof_error *e
     cJSON_AddNumberToObject(report, "dimension", p.dim);
     cJSON *rstages = cJSON_AddArrayToObject(report, "stages");
     cJSON_AddItemToObject(report, "sizing", nof_sizing_json(sz));
-    if ((rc = run_stages(o, &p, m, sz, rstages, err)))
+    if ((rc = run_stages(o, &p, m, sz, &rg, rstages, err)))
         goto done;
+    const nof_mesh *geometry = rg.current ? rg.current : rg.input;
+    if (rg.current && o->verbosity >= NOF_LOG_INFO)
+        fprintf(stderr, "check against the geometry as stages[%d] left it (moved by %g)\n",
+                rg.stage, rg.deviation);
     int32_t *flags = NULL;
     if (p.check_given) {
         nof_check_options co = {.checks = NOF_CHECK_ALL, .want_flags = 1, .geometry = geometry};
@@ -502,6 +599,8 @@ int nof_pipeline_run(const nof_run_options *o, nof_run_result *res, nof_error *e
         have_cr = 1;
         cJSON *cj = nof_check_report_json(&cr);
         if (cj) {
+            cJSON_AddNumberToObject(cj, "geometry_deviation", rg.deviation);
+            cJSON_AddNumberToObject(cj, "geometry_stage", rg.stage);
             cJSON_AddNumberToObject(cj, "wall_s", h->wtime() - t0);
             cJSON_AddItemToObject(report, "check", cj);
         }
@@ -577,7 +676,8 @@ done:
     cJSON_Delete(suggested);
     nof_sizing_free(sz);
     nof_mesh_free(m);
-    nof_mesh_free(geometry);
+    nof_mesh_free(rg.input);
+    nof_mesh_free(rg.current);
     pipeline_free(&p);
     return rc;
 }
