@@ -546,6 +546,59 @@ static void test_random_grids(void **state)
     nof_mesh_free(m);
 }
 
+/* near-cocircular points (a rounded circle) fanned from one vertex: slivers with almost
+ * every other point within rounding of their circumcircle.  The grid query must find every
+ * pair that the brute force over all (element, point) pairs finds. */
+static void test_near_cocircular_against_brute_force(void **state)
+{
+    (void)state;
+    int n = quick() ? 60 : 240;
+    nof_mesh *m = nof_mesh_new(2);
+    assert_non_null(m);
+    rng_state = 7;
+    for (int i = 0; i < n; i++) {
+        double a = 2.0 * M_PI * (i + 0.3 * urand()) / n;
+        double p[2] = {1e3 + cos(a), -2e3 + sin(a)}; /* offset: rounding in the centre */
+        assert_int_equal(nof_mesh_add_point(m, p, NOF_LAYER_NONE, NOF_NONE, 0, NULL), 0);
+    }
+    for (int i = 1; i + 1 < n; i++) {
+        nof_idx t[3] = {0, i, i + 1};
+        assert_int_equal(nof_mesh_add_element(m, t, 1, NULL), 0);
+    }
+    nof_check_report r;
+    run(m, NULL, &r);
+    int64_t inside = 0, on = 0, bad = 0, enc = 0;
+    for (nof_idx t = 0; t < m->ne; t++) {
+        const nof_idx *v = m->elem + 3 * t;
+        int viol = 0;
+        for (nof_idx q = 0; q < m->np; q++) {
+            if (q == v[0] || q == v[1] || q == v[2])
+                continue;
+            double d = nof_incircle(m->xyz + 2 * v[0], m->xyz + 2 * v[1], m->xyz + 2 * v[2],
+                                    m->xyz + 2 * q);
+            inside += d > 0;
+            on += d == 0;
+            viol |= d > 0;
+        }
+        bad += viol;
+    }
+    /* hull edges: (i, i+1) and (n-1, 0) */
+    for (int i = 0; i < n; i++) {
+        nof_idx a = i, b = (i + 1) % n;
+        for (nof_idx q = 0; q < m->np; q++)
+            if (q != a && q != b)
+                enc += nof_in_diametral(2, m->xyz + 2 * a, m->xyz + 2 * b, m->xyz + 2 * q) > 0;
+    }
+    assert_int_equal(r.valid, 1);
+    assert_int_equal(r.delaunay_pairs, inside);
+    assert_int_equal(r.delaunay_elements, bad);
+    assert_int_equal(r.cospherical_pairs, on);
+    assert_int_equal(r.boundary_pairs, enc);
+    assert_true(inside > 0);
+    nof_check_report_free(&r);
+    nof_mesh_free(m);
+}
+
 /* ---- 3D -------------------------------------------------------------------------------------- */
 
 static const double cube[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
@@ -885,6 +938,7 @@ int main(void)
         cmocka_unit_test(test_explicit_entity_not_in_mesh),
         cmocka_unit_test(test_polygon_cells_split),
         cmocka_unit_test(test_random_grids),
+        cmocka_unit_test(test_near_cocircular_against_brute_force),
         cmocka_unit_test(test_kuhn_cube_passes),
         cmocka_unit_test(test_3d_conformity_to_geometry),
         cmocka_unit_test(test_3d_nondelaunay_pair),
