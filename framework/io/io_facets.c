@@ -282,6 +282,8 @@ static int add_facet(io_lines *L, nof_mesh *m, nof_plc_facets *pf, const facet_i
                                   NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL) ||
             io_push_line(&gl->ent, &gl->nent_cap, m->nb - 1, line))
             rc = NOF_ENOMEM;
+        else
+            m->bfacet[m->nb - 1] = pf->nfacets; /* the facet polygon it triangulates */
     free(t.v);
     int32_t f = pf->nfacets;
     size_t np = (size_t)pf->facet_poly[f], nv = (size_t)pf->poly_off[np],

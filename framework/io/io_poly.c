@@ -203,6 +203,7 @@ static int read_segments(io_lines *L, nof_mesh *m, long base, io_geom_lines *gl,
                                   NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL) ||
             io_push_line(&gl->ent, &gl->nent_cap, (int)j, L->lineno))
             return io_oom(L->path, err);
+        m->bfacet[m->nb - 1] = m->nb - 1; /* the input segment it is */
         m->pflags[v[0]] |= NOF_PF_BOUNDARY;
         m->pflags[v[1]] |= NOF_PF_BOUNDARY;
     }

@@ -32,6 +32,7 @@ void nof_mesh_free(nof_mesh *m)
     free(m->bmarker);
     free(m->bregion);
     free(m->bflags);
+    free(m->bfacet);
     free(m->elem);
     free(m->adj);
     free(m->eregion);
@@ -102,10 +103,10 @@ static int reserve_points(nof_mesh *m, nof_idx np)
 static int reserve_boundary(nof_mesh *m, nof_idx nb)
 {
     void **arr[] = {(void **)&m->bverts, (void **)&m->bmarker, (void **)&m->bregion,
-                    (void **)&m->bflags};
+                    (void **)&m->bflags, (void **)&m->bfacet};
     const size_t sz[] = {sizeof(nof_idx) * (size_t)m->dim, sizeof(int32_t), 2 * sizeof(int32_t),
-                         sizeof(uint32_t)};
-    return grow_group(&m->nb_cap, nb, 4, arr, sz);
+                         sizeof(uint32_t), sizeof(int32_t)};
+    return grow_group(&m->nb_cap, nb, 5, arr, sz);
 }
 
 static int reserve_elements(nof_mesh *m, nof_idx ne)
@@ -168,6 +169,7 @@ int nof_mesh_add_boundary(nof_mesh *m, const nof_idx *v, int32_t marker, int32_t
     m->bregion[2 * j] = left;
     m->bregion[2 * j + 1] = right;
     m->bflags[j] = flags;
+    m->bfacet[j] = NOF_NONE;
     if (out)
         *out = j;
     return 0;
@@ -386,6 +388,7 @@ nof_mesh *nof_mesh_clone(const nof_mesh *s)
         memcpy(m->bmarker, s->bmarker, (size_t)s->nb * sizeof(int32_t));
         memcpy(m->bregion, s->bregion, (size_t)s->nb * 2 * sizeof(int32_t));
         memcpy(m->bflags, s->bflags, (size_t)s->nb * sizeof(uint32_t));
+        memcpy(m->bfacet, s->bfacet, (size_t)s->nb * sizeof(int32_t));
     }
     if (s->ne) {
         memcpy(m->elem, s->elem, (size_t)s->ne * k * sizeof(nof_idx));

@@ -15,7 +15,9 @@
  * sidecar key) or NOF_NONE for a pure constraint (e.g. a locked front edge).
  * bregion[2*j + 0] is the region on the left of a->b (2D) / on the side the normal
  * (b-a)x(c-a) points to (3D); bregion[2*j + 1] the other side; NOF_NONE = outside.
- * bflags[j] holds NOF_BF_* bits.
+ * bflags[j] holds NOF_BF_* bits.  bfacet[j] is the input entity the entity lies on: the
+ * 0-based index of the input segment (2D) or facet polygon (3D, file order), NOF_NONE for
+ * a pure constraint; a plugin that splits an entity gives the pieces the same bfacet.
  *
  * SIMPLICES.  elem[(dim+1)*t + k]: triangles counter-clockwise (orient2d > 0), tetrahedra
  * positive (nof_predicates.orient3d(v0,v1,v2,v3) > 0).  Face f of an element is the one
@@ -27,8 +29,9 @@
  *
  * CELLS.  Non-simplicial elements (quadrilaterals and pentagons of the offsetting layers
  * in 2D, prisms in 3D) are kept as a CSR list: cell k has vertices
- * cell_verts[cell_off[k] .. cell_off[k+1]-1] (2D polygons counter-clockwise), region
- * cell_region[k], kind cell_kind[k].  Writers split them into simplices unless quads
+ * cell_verts[cell_off[k] .. cell_off[k+1]-1] (2D polygons counter-clockwise; prisms
+ * a0 a1 a2 b0 b1 b2 with ai-bi the lateral edges and orient3d(a0, a1, a2, b0) > 0, like
+ * tetrahedra), region cell_region[k], kind cell_kind[k].  Writers split them into simplices unless quads
  * are asked for.
  *
  * TABLES.  Regions (id, name, material) and boundaries (marker, name, kind) come from the
@@ -93,6 +96,7 @@ typedef struct nof_mesh {
     int32_t *bmarker;
     int32_t *bregion;
     uint32_t *bflags;
+    int32_t *bfacet;
 
     /* simplices */
     nof_idx ne, ne_cap;

@@ -12,6 +12,7 @@
 #include "host/host.h"
 #include "host/params.h"
 #include "host/sizing.h"
+#include "io/io.h"
 #include "mesh/mesh.h"
 #include "pipeline/pipeline.h"
 #include "util/suggest.h"
@@ -279,7 +280,7 @@ static void test_abi_layout(void **state)
     assert_int_equal(offsetof(nof_host, pred), 8 + 8 * 23);
     assert_int_equal(offsetof(nof_mesh, np), 8);
     assert_int_equal(offsetof(nof_mesh, xyz), 16);
-    assert_int_equal(sizeof(nof_mesh), 240);
+    assert_int_equal(sizeof(nof_mesh), 248);
     assert_int_equal(sizeof(nof_boundary_sizing), 40);
     assert_int_equal(sizeof(nof_region_sizing), 24);
 #endif
@@ -326,6 +327,34 @@ static void test_stage_create(void **state)
     nof_mesh_free(m);
 }
 
+/* Every boundary entity names the input segment / facet it lies on. */
+static void test_bfacet_from_readers(void **state)
+{
+    (void)state;
+    nof_mesh *m = NULL;
+    nof_error err = {0};
+    assert_int_equal(nof_read_geometry("pipelines/geometry/nmos.poly", &m, NULL, &err), 0);
+    for (nof_idx j = 0; j < m->nb; j++)
+        assert_int_equal(m->bfacet[j], j);
+    nof_mesh *c = nof_mesh_clone(m);
+    assert_memory_equal(c->bfacet, m->bfacet, sizeof(int32_t) * (size_t)m->nb);
+    nof_mesh_free(c);
+    nof_mesh_free(m);
+    nof_plc_facets *f = NULL;
+    const char *cube = getenv("NOF_GEOMETRY_DIR") ? NULL : "../shared/geometry/cube-corner.poly";
+    if (!cube)
+        return;
+    if (nof_read_geometry_facets(cube, &m, NULL, &f, &err) != 0)
+        skip(); /* the shared geometries are not beside this checkout */
+    for (int32_t k = 0; k < f->nfacets; k++)
+        for (nof_idx t = f->tri_off[k]; t < f->tri_off[k + 1]; t++) {
+            assert_int_equal(m->bfacet[t], k);
+            assert_int_equal(m->bmarker[t], f->marker[k]);
+        }
+    nof_plc_facets_free(f);
+    nof_mesh_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -339,6 +368,7 @@ int main(void)
         cmocka_unit_test(test_abi_layout),
         cmocka_unit_test(test_host_table_complete),
         cmocka_unit_test(test_stage_create),
+        cmocka_unit_test(test_bfacet_from_readers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
