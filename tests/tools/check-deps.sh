@@ -7,7 +7,7 @@
 set -u
 need="libltdl-dev libcjson-dev pkg-config"
 case "${1:-build}" in
-test) need="$need libcmocka-dev libgmp-dev python3-numpy python3-scipy python3-meshio valgrind" ;;
+test) need="$need libcmocka-dev libgmp-dev python3-numpy python3-scipy python3-meshio python3-vtk9 valgrind" ;;
 bench) need="$need libcmocka-dev libgmp-dev python3-numpy python3-scipy python3-meshio tetgen libcgal-dev time" ;;
 esac
 missing=""
