@@ -127,9 +127,11 @@ static int split_polygon(const nof_mesh *m, const nof_idx *p, int i, int j, int3
     return bad;
 }
 
-/* Three tetrahedra of a prism (v0 v1 v2 bottom, v3 v4 v5 top, vi under vi+3), every quad
- * face cut by the diagonal through its smallest vertex index, so neighbouring cells cut
- * their shared quad alike (Dompierre et al.'s rule; it always yields three tetrahedra). */
+/* Three tetrahedra of a prism (a0 a1 a2 b0 b1 b2, ai-bi the lateral edges, positive as
+ * the ABI orders it: orient3d(a0, a1, a2, b0) > 0), every quad face cut by the diagonal
+ * through its smallest vertex index, so neighbouring cells cut their shared quad alike
+ * (Dompierre et al.'s rule; it always yields three tetrahedra).  The pieces have the
+ * prism's orientation: a left-handed prism gives inverted tetrahedra. */
 static void split_prism(const nof_idx *v, nof_idx tets[3][4])
 {
     nof_idx w[6];
@@ -137,7 +139,7 @@ static void split_prism(const nof_idx *v, nof_idx tets[3][4])
     for (int k = 1; k < 6; k++)
         if (v[k] < v[p])
             p = k;
-    int flip = p >= 3;
+    int flip = p >= 3; /* exchanging the layers mirrors the prism */
     int rot = p % 3;
     for (int k = 0; k < 3; k++) {
         w[k] = v[(flip ? 3 : 0) + (k + rot) % 3];
@@ -154,7 +156,16 @@ static void split_prism(const nof_idx *v, nof_idx tets[3][4])
                            {w[0], w[4], w[5], w[3]}};
         memcpy(t, a, sizeof t);
     }
-    memcpy(tets, t, sizeof t);
+    /* (w0 w1 w2 w5) has the orientation of (a0 a1 a2 b0) for the prism w: mirror the
+     * pieces of a mirrored labelling back */
+    for (int q = 0; q < 3; q++) {
+        if (flip) {
+            nof_idx s = t[q][2];
+            t[q][2] = t[q][3];
+            t[q][3] = s;
+        }
+        memcpy(tets[q], t[q], sizeof t[q]);
+    }
 }
 
 static int build_simplices(chk_ctx *c)
@@ -186,18 +197,8 @@ static int build_simplices(chk_ctx *c)
         } else if (c->dim == 3 && n == 6 && m->cell_kind[k] == NOF_CELL_PRISM) {
             nof_idx tets[3][4];
             split_prism(cv, tets);
-            double s0 = nof_orient3d(m->xyz + 3 * (size_t)tets[0][0],
-                                     m->xyz + 3 * (size_t)tets[0][1],
-                                     m->xyz + 3 * (size_t)tets[0][2],
-                                     m->xyz + 3 * (size_t)tets[0][3]);
-            for (int q = 0; q < 3 && !rc; q++) {
-                if (s0 < 0) { /* the prism's vertex order is left-handed: mirror all three */
-                    nof_idx s = tets[q][2];
-                    tets[q][2] = tets[q][3];
-                    tets[q][3] = s;
-                }
+            for (int q = 0; q < 3 && !rc; q++)
                 rc = tri_push(&l, tets[q], reg, orig);
-            }
         } else {
             bad_cells++;
         }

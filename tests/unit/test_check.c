@@ -855,16 +855,39 @@ static void test_3d_random_kernel(void **state)
 static void test_prism_cell(void **state)
 {
     (void)state;
-    double x[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1};
+    /* a0 a1 a2 clockwise seen from b0's side: orient3d(a0, a1, a2, b0) > 0 as the ABI
+     * orders prisms; every labelling (the smallest index anywhere) must split validly */
+    double x[] = {0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 1, 1, 1, 0, 1};
+    assert_true(nof_orient3d(x, x + 3, x + 6, x + 9) > 0);
+    static const nof_idx rot[6][6] = {{0, 1, 2, 3, 4, 5}, {1, 2, 0, 4, 5, 3}, {2, 0, 1, 5, 3, 4},
+                                      {3, 5, 4, 0, 2, 1}, {4, 3, 5, 1, 0, 2}, {5, 4, 3, 2, 1, 0}};
+    for (int k = 0; k < 6; k++) {
+        nof_mesh *m = make_mesh(3, x, 6, NULL, 0, NULL);
+        /* the same positive prism listed from another corner (the bottom may be the top) */
+        assert_int_equal(nof_mesh_add_cell(m, rot[k], 6, 1, NOF_CELL_PRISM, NULL), 0);
+        const double *v[6];
+        for (int i = 0; i < 6; i++)
+            v[i] = x + 3 * rot[k][i];
+        assert_true(nof_orient3d(v[0], v[1], v[2], v[3]) > 0);
+        nof_check_report r;
+        run(m, NULL, &r);
+        assert_int_equal(r.cell_simplices, 3);
+        assert_int_equal(r.bad_cells, 0);
+        assert_int_equal(r.inverted, 0);
+        assert_int_equal(r.valid, 1);
+        assert_true(fabs(r.measure - 0.5) < 1e-15);
+        nof_check_report_free(&r);
+        nof_mesh_free(m);
+    }
+    /* the mirrored labelling is a left-handed prism: its pieces are inverted */
     nof_mesh *m = make_mesh(3, x, 6, NULL, 0, NULL);
-    nof_idx p[] = {0, 1, 2, 3, 4, 5};
-    assert_int_equal(nof_mesh_add_cell(m, p, 6, 1, NOF_CELL_PRISM, NULL), 0);
+    nof_idx mir[6] = {0, 2, 1, 3, 5, 4};
+    assert_int_equal(nof_mesh_add_cell(m, mir, 6, 1, NOF_CELL_PRISM, NULL), 0);
     nof_check_report r;
     run(m, NULL, &r);
-    assert_int_equal(r.cell_simplices, 3);
-    assert_int_equal(r.bad_cells, 0);
-    assert_int_equal(r.valid, 1);
-    assert_true(fabs(r.measure - 0.5) < 1e-15);
+    assert_int_equal(r.inverted, 3);
+    assert_int_equal(r.valid, 0);
+    assert_true(r.flags[0] & NOF_CHECK_F_INVERTED);
     nof_check_report_free(&r);
     nof_mesh_free(m);
 }
