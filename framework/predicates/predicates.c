@@ -13,9 +13,12 @@
  * 2^(top+1) with degree*lsb >= -950 and degree*(top+2) <= 960: then every product error
  * term is representable and nothing overflows.  Coordinates are scaled by a power of two
  * (which keeps every sign) to get there when possible.  B is the determinant of the
- * rounded differences, exact when the differences were; C adds the first-order terms of
- * the difference tails (Shewchuk's stages B and C, with his bounds).
- * Stage D (integers): all coordinates as integers times 2^lsb, any finite input.
+ * rounded differences as an expansion, exact when the differences were exact.  For
+ * orient2d and orient3d, inexact differences go on to Shewchuk's B estimate and stage C
+ * (first-order tail terms) with his bounds; for incircle, insphere and in_diametral they
+ * go straight to stage D, which is faster there than long tail expansions (measured).
+ * Stage D (integers): all coordinates as integers in units of 2^lsb, any finite input.
+ * in_equatorial (degree 6, rarely hot) goes from the filter straight to stage D.
  */
 #include "predicates/predicates.h"
 

@@ -630,7 +630,7 @@ static void test_nonfinite(void **state)
 static void check_all_orders(void (*check)(const double *), int dim, int npts, const double *p)
 {
     int idx[6] = {0, 1, 2, 3, 4, 5};
-    double q[18];
+    double q[18] = {0};
     /* Heap's algorithm over npts points */
     int cnt[6] = {0};
     for (int k = 0; k < npts; k++)
