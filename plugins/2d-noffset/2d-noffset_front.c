@@ -92,6 +92,7 @@ typedef struct nf_img {
 enum { C_QUAD, C_TRI, C_PENT, C_CORNER };
 typedef struct nf_cand {
     int32_t kind, edge, edge2;
+    int32_t mid; /* C_CORNER: the middle image of a corner beyond 7 pi / 4, or -1 */
     int accepted;
     int32_t level;
     double h, n[2];
@@ -779,6 +780,7 @@ static int push_cand(nf *g, nf_cand **out)
     nf_cand *c = &g->cand[g->ncand++];
     memset(c, 0, sizeof *c);
     c->edge2 = NOF_NONE;
+    c->mid = -1;
     *out = c;
     return 0;
 }
@@ -847,7 +849,7 @@ static int chain_end_image(nf *g, int32_t ei, nof_idx p, const wall_slide *ws, i
                            int32_t layer, int32_t *out)
 {
     const nf_edge *e = &g->e[ei];
-    double img[2][2];
+    double img[3][2];
     if (ws->result == 1) {
         img[0][0] = ws->t[0];
         img[0][1] = ws->t[1];
@@ -903,20 +905,22 @@ static int grow_layer(nf *g, int32_t *grown)
         nf_edge *e = &g->e[ei];
         nof_idx f = e->prev;
         int fact = f != NOF_NONE && g->e[f].active;
-        double img[2][2];
+        double img[3][2];
         int32_t layer = e->level + 1;
         if (fact) {
             nf_edge *fe = &g->e[f];
             int first = fe->level == 0 && e->level == 0;
             int n = noffset2d_node_images(g->pr, pos(g, fe->a), pos(g, e->a), pos(g, e->b),
                                           g->eh[f], g->eh[ei], first, img);
-            int32_t k0, k1;
+            int32_t k0, k1, km = -1;
             if (new_img(g, img[0], e->a, layer, &k0))
                 return NOF_ENOMEM;
             if (n == 1) {
                 g->ib[f] = g->ia[ei] = k0;
             } else {
-                if (new_img(g, img[1], e->a, layer, &k1))
+                if (n == 3 && new_img(g, img[1], e->a, layer, &km))
+                    return NOF_ENOMEM;
+                if (new_img(g, img[n - 1], e->a, layer, &k1))
                     return NOF_ENOMEM;
                 g->ib[f] = k0;
                 g->ia[ei] = k1;
@@ -926,6 +930,7 @@ static int grow_layer(nf *g, int32_t *grown)
                 c->kind = C_CORNER;
                 c->edge = (int32_t)f;
                 c->edge2 = ei;
+                c->mid = km;
                 c->level = e->level;
                 c->h = 0.5 * (g->eh[f] + g->eh[ei]);
             }
@@ -1092,7 +1097,7 @@ static int grow_layer(nf *g, int32_t *grown)
             }
         c->accepted = !bad; /* provisional: the tests below decide */
     }
-    /* the corner triangles of the first layer: (P, image for e, image for f) */
+    /* the corner elements of the first layer (and of slit tips) */
     for (int32_t k = 0; k < g->ncand; k++) {
         nf_cand *c = &g->cand[k];
         if (c->kind != C_CORNER)
@@ -1107,14 +1112,23 @@ static int grow_layer(nf *g, int32_t *grown)
         c->accepted = A != B;
         if (!c->accepted)
             continue;
-        c->poly[0] = e->a;
-        c->poly[1] = TMP(B);
-        c->poly[2] = TMP(A);
-        c->np = 3;
-        c->top[0] = TMP(A);
-        c->top[1] = TMP(B);
-        c->ntop = 2;
-        g->ncorner++;
+        /* (P, image for e, [middle], image for f); the new front runs A -> [M] -> B */
+        c->np = c->ntop = 0;
+        c->poly[c->np++] = e->a;
+        c->poly[c->np++] = TMP(B);
+        if (c->mid >= 0) {
+            int32_t M = find(g, c->mid);
+            c->poly[c->np++] = TMP(M);
+            const double *pm = g->img[M].x, *pp = pos(g, e->a);
+            double l = hypot(pm[0] - pp[0], pm[1] - pp[1]);
+            c->n[0] = (pm[0] - pp[0]) / l; /* the corner grows along its bisector */
+            c->n[1] = (pm[1] - pp[1]) / l;
+        }
+        c->poly[c->np++] = TMP(A);
+        c->top[c->ntop++] = TMP(A);
+        if (c->mid >= 0)
+            c->top[c->ntop++] = TMP(find(g, c->mid));
+        c->top[c->ntop++] = TMP(B);
     }
 
     /* 3. the local validity of each polygon, then the global test, in order */
@@ -1155,6 +1169,8 @@ static int grow_layer(nf *g, int32_t *grown)
                 g->nrejected++;
             continue;
         }
+        if (c->kind == C_CORNER)
+            g->ncorner++;
         nof_idx *lists[4] = {c->poly, c->top, c->tri, c->wall_pt};
         int counts[4] = {c->np, c->ntop, 3 * c->ntri, c->nwall};
         for (int l = 0; l < 4 && !rc; l++)

@@ -50,13 +50,18 @@ int noffset2d_corner_exceeds_270(const nof_predicates *pr, const double *o, cons
                                  const double *q)
 {
     /* above pi the front turns right at p; above 3 pi / 2 the turn is sharper than a right
-     * angle, i.e. (p - o) . (q - p) < 0, i.e. p lies strictly outside the circle on o-q */
-    return pr->orient2d(o, p, q) < 0 && pr->in_diametral(2, o, q, p) < 0;
+     * angle, i.e. (p - o) . (q - p) < 0, i.e. p lies strictly outside the circle on o-q.
+     * A front folding back on itself (collinear, p not between o and q) is the tip of a
+     * slit: 2 pi (an angle 0 would need two coincident segments). */
+    double turn = pr->orient2d(o, p, q);
+    if (turn == 0)
+        return pr->in_diametral(2, o, q, p) <= 0;
+    return turn < 0 && pr->in_diametral(2, o, q, p) < 0;
 }
 
 int noffset2d_node_images(const nof_predicates *pr, const double *o, const double *p,
                           const double *q, double h1, double h2, int first_layer,
-                          double img[2][2])
+                          double img[3][2])
 {
     double n1[2], n2[2], s[2];
     if (!o || !q) {
@@ -71,12 +76,27 @@ int noffset2d_node_images(const nof_predicates *pr, const double *o, const doubl
     }
     noffset2d_left_normal(o, p, n1);
     noffset2d_left_normal(p, q, n2);
-    if (first_layer && noffset2d_corner_exceeds_270(pr, o, p, q)) {
+    /* a slit tip has no single image (the normals cancel): several in every layer */
+    int folded = pr->orient2d(o, p, q) == 0 && pr->in_diametral(2, o, q, p) <= 0;
+    if ((first_layer || folded) && noffset2d_corner_exceeds_270(pr, o, p, q)) {
         img[0][0] = p[0] + h1 * n1[0];
         img[0][1] = p[1] + h1 * n1[1];
-        img[1][0] = p[0] + h2 * n2[0];
-        img[1][1] = p[1] + h2 * n2[1];
-        return 2;
+        if (n1[0] * n2[0] + n1[1] * n2[1] > -0.7071067811865476) {
+            img[1][0] = p[0] + h2 * n2[0];
+            img[1][1] = p[1] + h2 * n2[1];
+            return 2;
+        }
+        /* beyond 7 pi / 4 the corner triangle would be flat: a third image on the outer
+         * bisector (away from both edges) splits it in two */
+        double u[2] = {p[0] - o[0], p[1] - o[1]}, w[2] = {p[0] - q[0], p[1] - q[1]};
+        double lu = hypot(u[0], u[1]), lw = hypot(w[0], w[1]);
+        double b[2] = {u[0] / lu + w[0] / lw, u[1] / lu + w[1] / lw};
+        double lb = hypot(b[0], b[1]), h = 0.5 * (h1 + h2);
+        img[1][0] = p[0] + h * b[0] / lb;
+        img[1][1] = p[1] + h * b[1] / lb;
+        img[2][0] = p[0] + h2 * n2[0];
+        img[2][1] = p[1] + h2 * n2[1];
+        return 3;
     }
     noffset2d_shift(n1, h1, n2, h2, s);
     img[0][0] = p[0] + s[0];

@@ -24,18 +24,22 @@ void noffset2d_shift(const double n1[2], double h1, const double n2[2], double h
                      double s[2]);
 
 /* 1 when the interior angle at p of the front o->p->q (region on the left) exceeds
- * 3 pi / 2, decided exactly (exactly 3 pi / 2 gives 0). */
+ * 3 pi / 2, decided exactly (exactly 3 pi / 2 gives 0; a front folding back, the tip of
+ * a slit, is 2 pi). */
 int noffset2d_corner_exceeds_270(const nof_predicates *pr, const double *o, const double *p,
                                  const double *q);
 
 /* The image(s) of front node p.  o is the previous node (NULL: p starts a chain), q the
  * next one (NULL: p ends a chain); h1 is the thickness of the layer on o->p, h2 on p->q.
  * A node with one front edge moves along that edge's normal; with first_layer set and
- * an interior angle above 3 pi / 2 the node gets two images, one per normal (Fig. 3.3):
- * img[0] for the edge o->p and img[1] for p->q.  Returns the number of images (1 or 2;
- * with one image only img[0] is written).  o and q must not both be NULL. */
+ * an interior angle above 3 pi / 2 the node gets two images, one per normal (Fig. 3.3),
+ * and so does the tip of a slit (the front folds back, 2 pi) in any layer.  Above
+ * 7 pi / 4 a third image on the outer bisector keeps the corner elements from being flat.
+ * img[0] belongs to the edge o->p, img[n-1] to p->q, img[1] of three is the middle one;
+ * returns n (1, 2 or 3; with one image only img[0] is written).  o and q must not both be
+ * NULL. */
 int noffset2d_node_images(const nof_predicates *pr, const double *o, const double *p,
                           const double *q, double h1, double h2, int first_layer,
-                          double img[2][2]);
+                          double img[3][2]);
 
 #endif

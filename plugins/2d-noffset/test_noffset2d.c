@@ -75,7 +75,7 @@ static void test_corner_rule(void **state)
     assert_false(noffset2d_corner_exceeds_270(P(), o, p, q270)); /* exactly 3 pi / 2 */
     assert_true(noffset2d_corner_exceeds_270(P(), o, p, q300));
     assert_false(noffset2d_corner_exceeds_270(P(), o, p, q200));
-    double img[2][2];
+    double img[3][2];
     assert_int_equal(noffset2d_node_images(P(), o, p, q300, 0.1, 0.1, 1, img), 2);
     /* one image per normal: (0, 0.1) for o->p and the normal of p->q */
     assert_true(fabs(img[0][0]) < 1e-15 && fabs(img[0][1] - 0.1) < 1e-15);
@@ -83,6 +83,13 @@ static void test_corner_rule(void **state)
                 fabs(hypot(img[1][0], img[1][1]) - 0.1) < 1e-15);
     assert_int_equal(noffset2d_node_images(P(), o, p, q300, 0.1, 0.1, 0, img), 1);
     assert_int_equal(noffset2d_node_images(P(), o, p, q270, 0.1, 0.1, 1, img), 1);
+    /* beyond 7 pi / 4 a third image on the outer bisector; a slit tip in any layer */
+    double q330[2] = {-0.8660254037844386, -0.5}, back[2] = {-2, 0};
+    assert_int_equal(noffset2d_node_images(P(), o, p, q330, 0.1, 0.1, 1, img), 3);
+    assert_true(img[1][0] > 0.09 && fabs(img[1][1]) < 0.05); /* ahead, away from both edges */
+    assert_true(noffset2d_corner_exceeds_270(P(), o, p, back));
+    assert_int_equal(noffset2d_node_images(P(), o, p, back, 0.1, 0.1, 0, img), 3);
+    assert_true(fabs(img[1][0] - 0.1) < 1e-15 && fabs(img[1][1]) < 1e-15);
     /* a chain end moves along its one normal */
     assert_int_equal(noffset2d_node_images(P(), o, p, NULL, 0.3, 0, 0, img), 1);
     assert_true(fabs(img[0][0]) < 1e-15 && fabs(img[0][1] - 0.3) < 1e-15);
@@ -521,6 +528,36 @@ static void test_subdivide_transition(void **state)
     nof_mesh_free(m);
 }
 
+static void test_slit_grows_on_both_sides(void **state)
+{
+    (void)state;
+    /* a crack from the middle of the bottom to the centre of a square: the region lies on
+     * both sides of it, and its tip is a 360 degree corner */
+    nof_mesh *m = nof_mesh_new(2);
+    nof_mesh_add_region(m, 1, "bulk", "Silicon");
+    nof_mesh_add_boundary_info(m, 1, "crack", NOF_BK_INTERFACE);
+    nof_mesh_add_boundary_info(m, 2, "rim", NOF_BK_ARTIFICIAL);
+    nof_idx a = tu_point(m, 0, 0), b = tu_point(m, 1, 0), c = tu_point(m, 2, 0),
+            d = tu_point(m, 2, 2), e = tu_point(m, 0, 2), tip = tu_point(m, 1, 1);
+    tu_segment(m, a, b, 2, 1, NOF_NONE, 5);
+    tu_segment(m, b, c, 2, 1, NOF_NONE, 5);
+    tu_segment(m, c, d, 2, 1, NOF_NONE, 10);
+    tu_segment(m, d, e, 2, 1, NOF_NONE, 10);
+    tu_segment(m, e, a, 2, 1, NOF_NONE, 10);
+    tu_segment(m, b, tip, 1, 1, 1, 10);
+    double s[2] = {0.4321, 1.2345};
+    nof_mesh_add_seed(m, s, 1);
+    const char *sizing = "{\"global\": {\"hloc\": 0.01, \"factor\": 1.3, \"maxlevel\": 8},"
+                         " \"interfaces\": [{\"boundary\": \"crack\", \"sides\": [\"bulk\"]}]}";
+    static const char *const keys[] = {"corner_triangles", "cells", NULL};
+    double fig[2];
+    assert_true(flow(m, NULL, sizing, 4.0, keys, fig, 0));
+    /* the tip (2 pi) gets three images: one per normal and one ahead on the bisector */
+    assert_true(fig[0] == 1 && fig[1] > 100);
+    assert_int_equal(images_of(m, tip, 1), 3);
+    nof_mesh_free(m);
+}
+
 /* ---------------------------------------------------------------- stress */
 
 static double urand(unsigned *s)
@@ -646,6 +683,7 @@ int main(void)
         cmocka_unit_test(test_terminateline_pentagons),
         cmocka_unit_test(test_head_on_collision_in_thin_channel),
         cmocka_unit_test(test_subdivide_transition),
+        cmocka_unit_test(test_slit_grows_on_both_sides),
         cmocka_unit_test(test_random_polygons_stress),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);

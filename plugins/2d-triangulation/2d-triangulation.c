@@ -104,13 +104,13 @@ static int void_half_edges(const nof_mesh *m, const input_elems *in, int32_t r, 
     }
     for (int32_t i = 0; i < el.n && !rc; i++) {
         dedge *e = &el.d[i];
-        if (find_dedge(el.d, el.n, e->b, e->a))
-            continue; /* shared by two elements */
+        /* on the region's boundary first: both sides of a slit are boundary, though the
+         * two element edges there are each other's reverse */
         dedge *d = find_dedge(dom.d, dom.n, e->a, e->b);
         if (d)
-            d->used = 1; /* on the region's boundary */
-        else
-            rc = vpush(out, e->b, e->a);
+            d->used = 1;
+        else if (!find_dedge(el.d, el.n, e->b, e->a))
+            rc = vpush(out, e->b, e->a); /* not shared by two elements: faces the void */
     }
     for (int32_t i = 0; i < dom.n && !rc; i++)
         if (!dom.d[i].used)
