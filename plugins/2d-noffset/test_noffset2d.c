@@ -626,10 +626,19 @@ static void test_random_polygons_stress(void **state)
         for (int i = 0; i < no; i++)
             ids[i] = tu_point(m, ov[i][0], ov[i][1]);
         tu_loop(m, ids, no, 2, 1, NOF_NONE, 1 + (int)(urand(&seed) * 5));
-        /* a seed of the outer region on the ray to vertex 0, beyond the islands' disc */
-        double r0 = hypot(ov[0][0], ov[0][1]), f0 = 0.5 * (dmin + r0) / r0;
-        double so[2] = {ov[0][0] * f0, ov[0][1] * f0};
+        /* a seed of the outer region on the ray to vertex 1 (a crack may run along the one
+         * to vertex 0), beyond the islands' disc */
+        double r1 = hypot(ov[1][0], ov[1][1]), f1 = 0.5 * (dmin + r1) / r1;
+        double so[2] = {ov[1][0] * f1, ov[1][1] * f1};
         nof_mesh_add_seed(m, so, 1);
+        /* or a crack from vertex 0 towards the origin, the region on both sides */
+        int crack = !nested && urand(&seed) < 0.4;
+        nof_mesh_add_boundary_info(m, 3, "crack", NOF_BK_INTERFACE);
+        if (crack) {
+            double t = 0.2 + 0.7 * urand(&seed);
+            nof_idx tip = tu_point(m, ov[0][0] * (1 - t), ov[0][1] * (1 - t));
+            tu_segment(m, 0, tip, 3, 1, 1, 1 + (int)(urand(&seed) * 6));
+        }
         if (nested)
             nof_mesh_add_region(m, 2, "inner", "Oxide");
         for (int isl = 0; nested && isl < (twin ? 2 : 1); isl++) {
@@ -651,8 +660,10 @@ static void test_random_polygons_stress(void **state)
                  "{\"global\": {\"hloc\": %.17g, \"factor\": %.17g, \"maxlevel\": %d,"
                  " \"terminateline\": %d, \"subdivide\": %d},"
                  " \"regions\": [{\"region\": \"outer\", \"maxedgelength\": %.17g}],"
-                 " \"interfaces\": [{\"boundary\": \"rim\", \"sides\": %s}%s%s%s]}",
-                 hloc, factor, maxlevel, tl, sub, mel, urand(&seed) < 0.5 ? "[\"outer\"]" : "[]",
+                 " \"interfaces\": [{\"boundary\": \"crack\", \"sides\": %s},"
+                 " {\"boundary\": \"rim\", \"sides\": %s}%s%s%s]}",
+                 hloc, factor, maxlevel, tl, sub, mel, urand(&seed) < 0.7 ? "[\"outer\"]" : "[]",
+                 urand(&seed) < 0.5 ? "[\"outer\"]" : "[]",
                  nested ? ", {\"boundary\": \"iface\", \"sides\": " : "",
                  nested ? sides[(int)(urand(&seed) * 4)] : "", nested ? "}" : "");
         double fig[7];
