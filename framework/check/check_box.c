@@ -253,13 +253,17 @@ static int box3(chk_ctx *c)
     nof_check_report *r = c->r;
     static const int E[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
                                 {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+    /* pieces indexed by tetrahedron and local edge; gathered per smallest vertex below
+     * (a global sort of all pieces costs more than everything else) */
     edge_part *ep = malloc(((size_t)c->nt * 6 + 1) * sizeof *ep);
     if (!ep)
         return NOMEM(c);
-    int64_t n = 0;
     for (int64_t t = 0; t < c->nt; t++) {
-        if (c->tsign[t] <= 0)
+        if (c->tsign[t] <= 0) {
+            for (int e = 0; e < 6; e++)
+                ep[t * 6 + e].a = NOF_NONE;
             continue;
+        }
         const nof_idx *v = c->tv + t * 4;
         const double *P[4];
         for (int k = 0; k < 4; k++)
@@ -298,7 +302,7 @@ static int box3(chk_ctx *c)
                                  (x1[2] + x2[2]) * d[2]) / len;
             if (side < 0)
                 area = -area;
-            edge_part *p = &ep[n++];
+            edge_part *p = &ep[t * 6 + e];
             nof_idx a = v[i], b = v[j];
             p->a = a < b ? a : b;
             p->b = a < b ? b : a;
@@ -308,7 +312,6 @@ static int box3(chk_ctx *c)
             p->t = t;
         }
     }
-    qsort(ep, (size_t)n, sizeof *ep, cmp_part);
     /* edges of boundary/interface faces: their dual faces are clipped there */
     int64_t nbe = 0;
     for (int64_t i = 0; i < c->nf; i++)
@@ -328,34 +331,60 @@ static int box3(chk_ctx *c)
         }
     qsort(be, (size_t)nbe, 2 * sizeof *be, cmp_pair);
     double minc = INFINITY;
-    for (int64_t i = 0; i < n;) {
-        int64_t j = i;
-        double w = 0.0, mag = 0.0;
-        while (j < n && ep[j].a == ep[i].a && ep[j].b == ep[i].b && ep[j].region == ep[i].region) {
-            w += ep[j].w;
-            mag += ep[j].mag;
-            j++;
+    edge_part *loc = NULL;
+    int64_t cap = 0;
+    for (nof_idx a = 0; a < c->np; a++) {
+        int64_t n = 0;
+        for (int64_t q = c->vstart[a]; q < c->vstart[a + 1]; q++)
+            for (int e = 0; e < 6; e++) {
+                const edge_part *p = &ep[c->vinc[q] * 6 + e];
+                if (p->a != a)
+                    continue;
+                if (n == cap) {
+                    int64_t nc = cap ? 2 * cap : 64;
+                    edge_part *nl = nof_xrealloc_array(loc, (size_t)nc, sizeof *nl);
+                    if (!nl) {
+                        free(loc);
+                        free(ep);
+                        free(be);
+                        return NOMEM(c);
+                    }
+                    loc = nl;
+                    cap = nc;
+                }
+                loc[n++] = *p;
+            }
+        qsort(loc, (size_t)n, sizeof *loc, cmp_part);
+        for (int64_t i = 0; i < n;) {
+            int64_t j = i;
+            double w = 0.0, mag = 0.0;
+            while (j < n && loc[j].b == loc[i].b && loc[j].region == loc[i].region) {
+                w += loc[j].w;
+                mag += loc[j].mag;
+                j++;
+            }
+            const double *A = chk_point(c, a), *B = chk_point(c, loc[i].b);
+            double d[3];
+            sub3(B, A, d);
+            double e2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            nof_check_region *g = &r->regions[region_index(c, loc[i].region)];
+            g->box_volume += fabs(w) * e2 / 3.0;
+            r->box_edges++;
+            minc = fmin(minc, w);
+            if (w < -1e-10 * mag) {
+                nof_idx key[2] = {a, loc[i].b};
+                if (bsearch(key, be, (size_t)nbe, 2 * sizeof *be, cmp_pair))
+                    r->box_negative_halves++;
+                else
+                    r->box_negative_interior++;
+                g->negative_halves++;
+                for (int64_t q = i; q < j; q++)
+                    chk_flag(c, loc[q].t, NOF_CHECK_F_BOX);
+            }
+            i = j;
         }
-        const double *A = chk_point(c, ep[i].a), *B = chk_point(c, ep[i].b);
-        double d[3];
-        sub3(B, A, d);
-        double e2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        nof_check_region *g = &r->regions[region_index(c, ep[i].region)];
-        g->box_volume += fabs(w) * e2 / 3.0;
-        r->box_edges++;
-        minc = fmin(minc, w);
-        if (w < -1e-10 * mag) {
-            nof_idx key[2] = {ep[i].a, ep[i].b};
-            if (bsearch(key, be, (size_t)nbe, 2 * sizeof *be, cmp_pair))
-                r->box_negative_halves++;
-            else
-                r->box_negative_interior++;
-            g->negative_halves++;
-            for (int64_t q = i; q < j; q++)
-                chk_flag(c, ep[q].t, NOF_CHECK_F_BOX);
-        }
-        i = j;
     }
+    free(loc);
     free(ep);
     free(be);
     r->box_min_coupling = isfinite(minc) ? minc : NAN;
