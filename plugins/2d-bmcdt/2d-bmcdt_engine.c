@@ -351,6 +351,7 @@ static int place_on_edge(bmcdt_engine *e, nof_idx a, nof_idx b, const double *x0
         if (fabs(ny) >= 0.25 * nn)
             x[1] = nextafter(x[1], sgn * ny > 0 ? HUGE_VAL : -HUGE_VAL);
     }
+    const int kinked = e->h->pred->orient2d(pa, pb, x) != 0; /* pa, pb die with the insertion */
     nof_dt2_insert_info info;
     int rc = k->insert_on_edge(e->dt, a, b, x, &info);
     if (rc == NOF_EGEOM)
@@ -358,7 +359,6 @@ static int place_on_edge(bmcdt_engine *e, nof_idx a, nof_idx b, const double *x0
     if (rc)
         return kernel_fail(e, rc, "inserting a split point");
     *placed = 1;
-    const int kinked = e->h->pred->orient2d(pa, pb, x) != 0;
     return note_split(e, info.vertex, tag, kinked);
 }
 
