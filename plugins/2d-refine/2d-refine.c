@@ -19,9 +19,10 @@
  * the refinement too; whatever could not be refined is reported.
  *
  * The anisotropic layers of normal offsetting (triangles whose three points all carry a
- * layer) are exempt from the angle and degree criteria unless refine_layers is set:
- * their long thin triangles are what the layers are for, and a Voronoi centre inside a
- * layer would split its front edges.  DEVSIM computes couplings from unsigned
+ * layer and whose longest edge exceeds layer_anisotropy times the shortest) are exempt
+ * from the angle criterion, and edges between layer points from the degree criterion,
+ * unless refine_layers is set: their long thin triangles are what the layers are for,
+ * and a Voronoi centre inside a layer would split its front edges.  DEVSIM computes couplings from unsigned
  * circumcentre distances, so obtuse triangles hurt there: material_maxangle caps maxangle
  * per material (e.g. "Silicon=90"), and the report counts obtuse triangles per region.
  */
@@ -34,8 +35,8 @@
 
 #include "../2d-bmcdt/bmcdt_engine.h"
 
-enum { P_MAX_DEGREE, P_MATERIAL_MAXANGLE, P_REFINE_LAYERS, P_MAX_ITERATIONS, P_MAX_POINTS,
-       P_MARGIN };
+enum { P_MAX_DEGREE, P_MATERIAL_MAXANGLE, P_REFINE_LAYERS, P_LAYER_ANISOTROPY, P_MAX_ITERATIONS,
+       P_MAX_POINTS, P_MARGIN };
 
 static const nof_param_decl refine_params[] = {
     [P_MAX_DEGREE] = {"max_degree", NOF_PT_INT, "", .def = 10, .min = 6, .max = 1000,
@@ -49,6 +50,11 @@ static const nof_param_decl refine_params[] = {
     [P_REFINE_LAYERS] = {"refine_layers", NOF_PT_BOOL, "", .def = 0,
                          .doc = "apply the angle and degree criteria inside the anisotropic "
                                 "layers too (destroys their anisotropy)"},
+    [P_LAYER_ANISOTROPY] = {"layer_anisotropy", NOF_PT_REAL, "", .def = 4, .min = 1, .max = 1e12,
+                            .doc = "a layer triangle counts as anisotropic (exempt from the "
+                                   "angle criterion) when its longest edge exceeds this "
+                                   "multiple of its shortest; near-isotropic layer triangles "
+                                   "(corner fans, the last layers) are refined like the rest"},
     [P_MAX_ITERATIONS] = {"max_iterations", NOF_PT_INT, "", .def = 2000000, .min = 1,
                           .max = 2000000000,
                           .doc = "when a region's maxangle is below 120 degrees (termination "
@@ -82,6 +88,7 @@ typedef struct refine {
     int32_t nreg;
     region_limits fallback;  /* labels that are no region of the mesh */
     int refine_layers;
+    double layer_aniso2;     /* squared layer_anisotropy */
     int64_t max_degree, max_iterations, max_points;
     int bounded;             /* some maxangle < 120: max_iterations applies */
     int stopped;             /* 1 budget, 2 iteration bound */
@@ -191,6 +198,16 @@ static int in_layers(const refine *r, nof_idx v)
     return bmcdt_engine_vertex_layer(&r->e, v) != NOF_LAYER_NONE;
 }
 
+/* 1 when triangle v (squared edge lengths l) is an anisotropic layer triangle, exempt
+ * from the angle criterion. */
+static int exempt(const refine *r, const nof_idx v[3], const double l[3])
+{
+    if (r->refine_layers || !in_layers(r, v[0]) || !in_layers(r, v[1]) || !in_layers(r, v[2]))
+        return 0;
+    const double lo = fmin(l[0], fmin(l[1], l[2])), hi = fmax(l[0], fmax(l[1], l[2]));
+    return hi > r->layer_aniso2 * lo;
+}
+
 /* 1 when the angle at p[j] (opposite edge j, squared lengths l) exceeds maxangle. */
 static int angle_exceeds(const refine *r, const region_limits *lim, const double *const p[3],
                          const double l[3], int j)
@@ -229,7 +246,7 @@ static nof_idx bad_edge(const refine *r, nof_idx t, int *why)
         *why = WHY_LONG;
         return 3 * t + jmax;
     }
-    if (!r->refine_layers && in_layers(r, v[0]) && in_layers(r, v[1]) && in_layers(r, v[2]))
+    if (exempt(r, v, l))
         return NOF_NONE;
     if (angle_exceeds(r, lim, p, l, jmax)) {
         *why = WHY_ANGLE;
@@ -522,7 +539,7 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
         if (!corner)
             s->max_angle_off_corners = fmax(s->max_angle_off_corners, a);
         s->too_long += l[jmax] > lim->maxedge2;
-        s->too_obtuse += !(layered && !r->refine_layers) && angle_exceeds(r, lim, p, l, jmax);
+        s->too_obtuse += !exempt(r, v, l) && angle_exceeds(r, lim, p, l, jmax);
     }
     int64_t too_long = 0, too_obtuse = 0;
     char key[160];
@@ -598,6 +615,7 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     r.k = h->dt2;
     r.m = m;
     r.refine_layers = h->param_bool(st, P_REFINE_LAYERS);
+    r.layer_aniso2 = h->param_real(st, P_LAYER_ANISOTROPY) * h->param_real(st, P_LAYER_ANISOTROPY);
     r.max_degree = h->param_int(st, P_MAX_DEGREE);
     r.max_iterations = h->param_int(st, P_MAX_ITERATIONS);
     r.max_points = h->param_int(st, P_MAX_POINTS);
