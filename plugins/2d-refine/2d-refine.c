@@ -625,6 +625,8 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     const nof_idx np_before = m->np;
     /* the BMCD restoration may exceed the budget a little: it is what makes the mesh valid */
     const nof_idx hard = (nof_idx)fmin(2e9, 2.0 * (double)r.max_points + 1000);
+    double t[6];
+    t[0] = h->wtime();
     int rc = load_limits(&r);
     if (rc == 0)
         rc = bmcdt_engine_init(&r.e, h, st, m, h->param_real(st, P_MARGIN), hard);
@@ -632,11 +634,12 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         rc = bmcdt_engine_label(&r.e, m);
     if (rc == 0)
         rc = bmcdt_engine_restore_all(&r.e);
+    t[1] = h->wtime();
     if (rc == 0) {
         size_t n;
         bmcdt_engine_take_fresh(&r.e, &n);
-        for (nof_idx t = 0; t < r.k->ntriangles(r.e.dt) && rc == 0; t++)
-            rc = queue_triangle(&r, t);
+        for (nof_idx tri = 0; tri < r.k->ntriangles(r.e.dt) && rc == 0; tri++)
+            rc = queue_triangle(&r, tri);
     }
     /* triangles, then nodes, then the global BMCD sweep; again while anything changed */
     for (int round = 0; rc == 0 && round < 8; round++) {
@@ -657,14 +660,19 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         if (rc || r.stopped || (r.k->nvertices(r.e.dt) == before && r.tq_n == 0))
             break;
     }
+    t[2] = h->wtime();
     if (rc == 0) {
         report(&r, m, np_before);
+        t[3] = h->wtime();
         const bmcdt_counts *c = &r.e.counts;
         if (c->unsplittable)
             h->log(st, NOF_LOG_WARN, "2d-refine: %d locked edges violate the BMCD but could not "
                    "be split", (int)c->unsplittable);
         h->report(st, "unsplittable_edges", c->unsplittable);
         rc = bmcdt_engine_export(&r.e, m);
+        h->log(st, NOF_LOG_DEBUG, "2d-refine: set-up %.2f ms, refinement %.2f ms, report %.2f ms, "
+               "export %.2f ms", 1e3 * (t[1] - t[0]), 1e3 * (t[2] - t[1]), 1e3 * (t[3] - t[2]),
+               1e3 * (h->wtime() - t[3]));
     }
     if (rc == 0)
         h->report(st, "triangles", m->ne);
