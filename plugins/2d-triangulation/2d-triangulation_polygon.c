@@ -192,7 +192,7 @@ static int push(ctx *c, nof_idx *v, int32_t n)
     return 0;
 }
 
-static int emit(tri2d_out *out, nof_idx a, nof_idx b, nof_idx d)
+static int emit(triangulation2d_out *out, nof_idx a, nof_idx b, nof_idx d)
 {
     if (out->ntri == out->cap) {
         int32_t cap = out->cap ? 2 * out->cap : 256;
@@ -213,7 +213,7 @@ static int emit(tri2d_out *out, nof_idx a, nof_idx b, nof_idx d)
  * run of nearly collinear vertices does not become slivers): the triangle on the chord
  * v[i]-v[j] takes the vertex between them whose circle through v[i], v[j] holds no other,
  * then both sides recurse. */
-static int emit_convex(ctx *c, const nof_idx *v, int32_t n, tri2d_out *out)
+static int emit_convex(ctx *c, const nof_idx *v, int32_t n, triangulation2d_out *out)
 {
     int32_t *st = malloc((size_t)(2 * n) * sizeof *st);
     if (!st)
@@ -253,7 +253,7 @@ static int nearly_straight(const double *a, const double *b, const double *d)
 
 /* cuts one polygon at a reflex (or straight, or nearly straight) vertex; the pieces go
  * back on the stack.  A strictly convex polygon is triangulated at once. */
-static int cut(ctx *c, nof_idx *v, int32_t n, tri2d_out *out)
+static int cut(ctx *c, nof_idx *v, int32_t n, triangulation2d_out *out)
 {
     if (n < 3)
         return NOF_EALGO;
@@ -386,8 +386,8 @@ static int bridge(ctx *c, nof_idx **o, int32_t *on, const nof_idx *h, int32_t hn
     return 0;
 }
 
-int tri2d_triangulate(const nof_predicates *p, const double *xy, const nof_idx *ids,
-                      const int32_t *off, int32_t nloops, tri2d_out *out)
+int triangulation2d_domain(const nof_predicates *p, const double *xy, const nof_idx *ids,
+                      const int32_t *off, int32_t nloops, triangulation2d_out *out)
 {
     ctx c;
     memset(&c, 0, sizeof c);

@@ -34,7 +34,7 @@ static double loop_area(const double *xy, const nof_idx *v, int n)
 }
 
 /* every triangle counter-clockwise, no two overlapping, the right count and area */
-static void check_triangulation(const double *xy, const tri2d_out *out, int nvert, int nholes,
+static void check_triangulation(const double *xy, const triangulation2d_out *out, int nvert, int nholes,
                                 double area)
 {
     assert_int_equal(out->ntri, nvert + 2 * nholes - 2);
@@ -99,8 +99,8 @@ static void test_random_polygons_with_holes(void **state)
             area += loop_area(xy, ids + first, 4);
             off[2 + h] = np;
         }
-        tri2d_out out = {0};
-        assert_int_equal(tri2d_triangulate(P(), xy, ids, off, 1 + nh, &out), 0);
+        triangulation2d_out out = {0};
+        assert_int_equal(triangulation2d_domain(P(), xy, ids, off, 1 + nh, &out), 0);
         check_triangulation(xy, &out, np, nh, area);
         free(out.tri);
     }
@@ -125,16 +125,16 @@ static void test_collinear_runs_give_no_degenerate_triangles(void **state)
         }
     }
     int32_t off[2] = {0, np};
-    tri2d_out out = {0};
-    assert_int_equal(tri2d_triangulate(P(), xy, ids, off, 1, &out), 0);
+    triangulation2d_out out = {0};
+    assert_int_equal(triangulation2d_domain(P(), xy, ids, off, 1, &out), 0);
     check_triangulation(xy, &out, np, 0, 4.5);
     free(out.tri);
     /* a hole that is not inside any outer loop is an error, not a crash */
     double xy2[2 * 8] = {0, 0, 1, 0, 1, 1, 0, 1, 5, 5, 5, 6, 6, 6, 6, 5};
     nof_idx ids2[8] = {0, 1, 2, 3, 4, 5, 6, 7};
     int32_t off2[3] = {0, 4, 8};
-    tri2d_out o2 = {0};
-    assert_int_equal(tri2d_triangulate(P(), xy2, ids2, off2, 2, &o2), NOF_EGEOM);
+    triangulation2d_out o2 = {0};
+    assert_int_equal(triangulation2d_domain(P(), xy2, ids2, off2, 2, &o2), NOF_EGEOM);
     free(o2.tri);
 }
 

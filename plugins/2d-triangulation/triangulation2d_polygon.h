@@ -11,16 +11,16 @@
 
 #include <noffset/noffset.h>
 
-typedef struct tri2d_out {
+typedef struct triangulation2d_out {
     nof_idx *tri; /* 3 ids per triangle, counter-clockwise */
     int32_t ntri, cap;
-} tri2d_out;
+} triangulation2d_out;
 
 /* xy: coordinates of the ids (2 doubles each, borrowed).  loops: nloops loops, loop k
  * being ids[off[k] .. off[k+1]-1].  Appends triangles to *out.  0, NOF_ENOMEM, NOF_EGEOM
  * (a hole outside every outer loop, a loop with fewer than three vertices) or NOF_EALGO
  * (no valid diagonal: the loops were not a valid polygonal domain). */
-int tri2d_triangulate(const nof_predicates *p, const double *xy, const nof_idx *ids,
-                      const int32_t *off, int32_t nloops, tri2d_out *out);
+int triangulation2d_domain(const nof_predicates *p, const double *xy, const nof_idx *ids,
+                      const int32_t *off, int32_t nloops, triangulation2d_out *out);
 
 #endif
