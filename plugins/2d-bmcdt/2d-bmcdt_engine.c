@@ -145,6 +145,28 @@ static int mark_shells(bmcdt_engine *e)
     return rc ? e->h->fail(e->st, rc, "out of memory marking small angles") : 0;
 }
 
+/* The constrained DT of the mesh's points and locked entities without the kernel's
+ * bounding box.  A fallback: import_mesh's segment recovery fails (NOF_EALGO, "lost
+ * crossing edge" at a box corner) on a few layered meshes; remove this once it does not. */
+static int triangulate_without_box(bmcdt_engine *e, const nof_mesh *m)
+{
+    const nof_dt2_api *k = e->k;
+    if (e->dt)
+        k->destroy(e->dt);
+    e->dt = k->create();
+    nof_idx *vof = malloc((size_t)(m->np + 1) * sizeof *vof);
+    if (!e->dt || !vof) {
+        free(vof);
+        return e->h->fail(e->st, NOF_ENOMEM, "out of memory triangulating %d points", (int)m->np);
+    }
+    int rc = k->insert_points(e->dt, m->xyz, m->np, vof);
+    for (nof_idx j = 0; j < m->nb && rc == 0; j++)
+        if ((m->bflags[j] & NOF_BF_LOCKED) && vof[m->bverts[2 * j]] != vof[m->bverts[2 * j + 1]])
+            rc = k->insert_segment(e->dt, vof[m->bverts[2 * j]], vof[m->bverts[2 * j + 1]], (int32_t)j);
+    free(vof);
+    return rc ? kernel_fail(e, rc, "triangulating the layered mesh") : 0;
+}
+
 int bmcdt_engine_init(bmcdt_engine *e, const nof_host *h, nof_stage *st, const nof_mesh *m,
                       double margin, nof_idx max_points)
 {
@@ -159,8 +181,14 @@ int bmcdt_engine_init(bmcdt_engine *e, const nof_host *h, nof_stage *st, const n
         return h->fail(st, NOF_EUNSUP, "the host has no 2D Delaunay kernel");
     char msg[512];
     int rc = e->k->import_mesh(m, NOF_DT2_IMPORT_LOCKED_ONLY, &e->dt, msg, sizeof msg);
-    if (rc)
+    if (rc == NOF_EALGO) {
+        h->log(st, NOF_LOG_DEBUG, "import_mesh: %s; triangulating without its bounding box", msg);
+        rc = triangulate_without_box(e, m);
+        if (rc)
+            return rc;
+    } else if (rc) {
         return h->fail(st, rc, "triangulating the layered mesh: %s", msg);
+    }
     nof_idx nflips = 0;
     if ((rc = e->k->make_delaunay(e->dt, &nflips)))
         return kernel_fail(e, rc, "edge flips");
