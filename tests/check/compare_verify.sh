@@ -120,19 +120,21 @@ else
     echo "note: scipy not available, random meshes skipped"
 fi
 
-# TetGen on a shared 3D geometry: with the default optimisation and with -O0
-geo="$top/../shared/geometry/cube-corner.poly"
-if command -v tetgen >/dev/null 2>&1 && [ -f "$geo" ]; then
+# TetGen on 3D geometries (a shared one, and verify.py's two-region boxes): with the
+# default optimisation and with -O0
+for geo in "$top/../shared/geometry/cube-corner.poly" "$(dirname "$VERIFY")/tests/data/boxes.poly"; do
+    command -v tetgen >/dev/null 2>&1 && [ -f "$geo" ] || continue
+    gn=$(basename "$geo" .poly)
     for flags in pqAO0 pqA pA pqAO0a0.0005; do
-        b=g_$(echo "$flags" | tr . _)
+        b=${gn}_$(echo "$flags" | tr . _)
         cp "$geo" "$tmp/$b.poly"
         (cd "$tmp" && tetgen -Q"$flags" "$b.poly" >/dev/null 2>&1)
         if [ -f "$tmp/$b.1.node" ]; then
-            compare "tetgen-$flags" "$tmp/$b.1.node"
-            GEOM=$geo compare "tetgen-$flags --geometry" "$tmp/$b.1.node"
+            compare "tetgen-$gn-$flags" "$tmp/$b.1.node"
+            GEOM=$geo compare "tetgen-$gn-$flags --geometry" "$tmp/$b.1.node"
         fi
     done
-fi
+done
 
 # meshes of shared 2D geometries made by the shipped isotropic pipeline, checked against
 # their geometry (noffset check --geometry / verify.py --pslg); skipped when the pipeline
