@@ -782,8 +782,13 @@ nof_idx dt2_vertex_triangle(const nof_dt2 *dt, nof_idx v)
 
 nof_idx dt2_find_edge(const nof_dt2 *dt, nof_idx a, nof_idx b)
 {
-    if (a < 0 || a >= dt->nv || b < -1 || b >= dt->nv || a == b)
+    nof_idx lowest = dt2_aux_id(dt->naux - 1); /* the lowest valid id: a box corner or INF */
+    if (a < lowest || a >= dt->nv || b < lowest || b >= dt->nv || a == b)
         return NOF_NONE;
+    if (a < 0) { /* no vertex -> triangle link for INF and box corners: look from b */
+        nof_idx h = b >= 0 ? dt2_find_edge(dt, b, a) : NOF_NONE;
+        return h >= 0 ? dt->tn[h] : NOF_NONE;
+    }
     nof_idx t0 = dt->vtri[a];
     if (t0 < 0)
         return NOF_NONE;

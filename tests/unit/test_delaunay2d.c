@@ -3,6 +3,7 @@
  * insertion cases, constraints (through vertices, crossing, overlapping), locked-edge
  * flips and violations, the cavity query against brute force, labels, mesh exchange,
  * diametral search and determinism.  Every decision is checked with the exact predicates. */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -550,6 +551,36 @@ static void test_labels_and_export(void **state)
     nof_mesh_free(m);
 }
 
+/* A point just inside a boundary segment: the box corner outside connects to it across
+ * the segment, whose recovery must then flip an edge of a box corner. */
+static void test_import_recovers_across_box(void **state)
+{
+    (void)state;
+    nof_mesh *m = nof_mesh_new(2);
+    double p[] = {0, 0, 1, 0, 1, 1, 0, 1, 0.01, 0.5, 1e-9, 0.25};
+    for (int i = 0; i < 6; i++)
+        assert_int_equal(nof_mesh_add_point(m, p + 2 * i, NOF_LAYER_NONE, NOF_NONE, 0, NULL), 0);
+    for (int i = 0; i < 4; i++) {
+        nof_idx s[2] = {i, (i + 1) % 4};
+        assert_int_equal(nof_mesh_add_boundary(m, s, 1, 1, NOF_NONE, 0, NULL), 0);
+    }
+    nof_dt2 *dt = NULL;
+    char msg[256];
+    int rc = dt2_import_mesh(m, 0, &dt, msg, sizeof msg);
+    if (rc)
+        fail_msg("%s", msg);
+    assert_true(has_locked_edge(dt, 3, 0, 3));
+    assert_consistent(dt, 1);
+    assert_int_equal(dt2_label_regions(dt, 1, NULL, NULL, 0, 1, NULL), 0);
+    assert_int_equal(dt2_export_mesh(dt, m, 0), 0);
+    double area = 0;
+    for (nof_idx t = 0; t < m->ne; t++)
+        area += nof_mesh_element_measure(m, t);
+    assert_true(fabs(area - 1) < 1e-12);
+    dt2_destroy(dt);
+    nof_mesh_free(m);
+}
+
 static void test_import_errors(void **state)
 {
     (void)state;
@@ -666,6 +697,7 @@ int main(void)
         cmocka_unit_test(test_cavity_query),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_labels_and_export),
+        cmocka_unit_test(test_import_recovers_across_box),
         cmocka_unit_test(test_import_errors),
         cmocka_unit_test(test_diametral_search),
         cmocka_unit_test(test_insert_on_edge),
