@@ -202,13 +202,16 @@ static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
     return dt3_fill_cavity(dt, ip, NULL);
 }
 
-static int has_constraints(const nof_dt3 *dt)
+static int has_constraints(nof_dt3 *dt)
 {
     if (dt->has_boundary)
         return 1;
+    if (!dt->maybe_locked)
+        return 0;
     for (nof_idx t = 0; t < dt->nslots; t++)
         if (!(dt->tflags[t] & DT3_FREE) && (dt->tflags[t] & DT3_LOCKS))
             return 1;
+    dt->maybe_locked = 0;
     return 0;
 }
 
@@ -249,7 +252,8 @@ int nof_dt3_insert_points(nof_dt3 *dt, const double *xyz, nof_idx n, nof_idx *me
         dt->vtet[i] = NOF_NONE;
     }
     dt->np = base + n;
-    dt->vtet_valid = 0; /* Bowyer-Watson does not maintain it */
+    if (n > 64)
+        dt->vtet_valid = 0; /* rebuilt on demand: cheaper than maintaining it in bulk */
     nof_idx used[4] = {NOF_NONE, NOF_NONE, NOF_NONE, NOF_NONE};
     if (dt->nfinite == 0 && (rc = start_triangulation(dt, base, n, used))) {
         dt->np = base;
@@ -419,6 +423,8 @@ int nof_dt3_from_mesh(nof_dt3 *dt, const nof_mesh *m)
                                  "delaunay3d: tetrahedron %d is not positive", (int)t);
         memcpy(DT3_V(dt, t), v, 4 * sizeof *v);
         dt->tflags[t] = (uint8_t)(m->elock[t] & DT3_LOCKS);
+        if (m->elock[t] & DT3_LOCKS)
+            dt->maybe_locked = 1;
         dt->stamp[t] = 0;
         dt->treg[t] = m->eregion[t];
         for (int i = 0; i < 4; i++)
@@ -581,8 +587,10 @@ static int set_lock(nof_dt3 *dt, nof_idx a, nof_idx b, nof_idx c, int on)
         if (codes[i] == NOF_NONE)
             continue;
         uint8_t bit = (uint8_t)(1u << (codes[i] & 3));
-        if (on)
+        if (on) {
             dt->tflags[codes[i] >> 2] |= bit;
+            dt->maybe_locked = 1;
+        }
         else
             dt->tflags[codes[i] >> 2] &= (uint8_t)~bit;
     }

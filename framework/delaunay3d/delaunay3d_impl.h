@@ -60,6 +60,7 @@ struct nof_dt3 {
     nof_idx free_head;   /* free slots chained through tn[4t] */
     nof_idx nfinite, nghost;
     int32_t has_boundary;/* some face has no neighbour (read from a mesh) */
+    int32_t maybe_locked;/* some face may be locked (cleared when a scan finds none) */
     uint32_t stamp_cur;  /* stamp_cur: in the current cavity; stamp_cur+1: tested, outside */
     nof_idx hint;        /* a live slot to start walks from */
     uint64_t rng;
