@@ -418,7 +418,7 @@ int boundary_grid_balance(boundary_grid *g)
         const heap_item it = heap_pop(&hp);
         if (it.version != g->version[it.ent])
             continue; /* split since it was pushed: its pieces are in the heap */
-        const double bound = 2.0 * it.len;
+        const double bound = 2.0 * (1.0 + g->balance_slack) * it.len;
         for (int end = 0; end < 2 && rc == 0; end++) {
             const nof_idx v = g->m->bverts[2 * it.ent + end];
             /* the incidence list of v changes only by replacement while we split */

@@ -34,6 +34,7 @@ typedef struct boundary_grid {
     nof_idx **inc;      /* per point: incident entities */
     int32_t *ninc, *cinc;
     int64_t max_points; /* budget: fail with NOF_EALGO beyond this many points */
+    double balance_slack; /* balancing accepts ratios up to 2 (1 + slack); 0 after init */
     nof_idx splits;     /* points added so far */
 } boundary_grid;
 
@@ -71,7 +72,8 @@ int boundary_grid_enforce_caps(boundary_grid *g);
 /* Halves the edge at a limited end until the piece touching the vertex fits: the pieces
  * grow by factors of two away from the vertex. */
 int boundary_grid_enforce_end_limits(boundary_grid *g);
-/* Splits until any two edges sharing a vertex differ by at most a factor of 2.  The
+/* Splits until any two edges sharing a vertex differ by at most a factor of 2
+ * (times 1 + g->balance_slack).  The
  * shortest edge is processed first (binary heap); it halves every neighbour longer than
  * twice itself at the shared vertex until the piece there fits.  New pieces are longer
  * than the edge being processed, so a processed edge is never split again and the loop

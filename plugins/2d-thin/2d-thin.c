@@ -25,10 +25,17 @@
 
 enum { P_MOVE_INPUT, P_BALANCE, P_MAX_POINTS };
 
+/* The re-balancing after matching accepts neighbour ratios up to 2 (1 + slack), slack =
+ * this + twice the largest stretch of a mirrored edge (capped): across a curved layer the
+ * images of balanced edges differ by that much, and splitting them would unmatch them. */
+#define THIN_BALANCE_SLACK 1e-3
+#define THIN_BALANCE_SLACK_MAX 0.05
+
 static const nof_param_decl thin_params[] = {
-    [P_MOVE_INPUT] = {"move_input", NOF_PT_BOOL, "", .def = 1,
+    [P_MOVE_INPUT] = {"move_input", NOF_PT_BOOL, "", .def = 0,
                       .doc = "allow removing input vertices of the target face B|C that bend "
-                             "by no more than the block's angle, within the deviation limits"},
+                             "by no more than the block's angle, within the deviation limits "
+                             "(the thesis' geometry change); off: they stay and get partners"},
     [P_BALANCE] = {"balance", NOF_PT_BOOL, "", .def = 1,
                    .doc = "when given, overrides the sizing's balance switch for the "
                           "re-balancing after matching"},
@@ -153,6 +160,10 @@ static int thin_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         rc = boundary_grid_init(&g, h, st, m, max_points);
         if (rc == 0)
             rc = boundary_grid_load_hglob(&g, "2d-thin");
+        /* mirrored across a curved layer, lengths stretch by up to about thickness /
+         * radius: a ratio a hair above 2 there is the match, not an imbalance worth
+         * unmatched points */
+        g.balance_slack = fmin(THIN_BALANCE_SLACK + 2 * tot.max_stretch, THIN_BALANCE_SLACK_MAX);
         if (rc == 0 && balance)
             rc = boundary_grid_balance(&g);
         if (rc == 0)
@@ -173,8 +184,10 @@ static int thin_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         h->report(st, "matched", (double)tot.matched);
         h->report(st, "removed", (double)tot.removed);
         h->report(st, "partnered", (double)tot.partnered);
+        h->report(st, "approximate", (double)tot.approximate);
         h->report(st, "max_deviation", tot.max_deviation);
         h->report(st, "balance_points", (double)balance_points);
+        h->report(st, "balance_slack", fmin(THIN_BALANCE_SLACK + 2 * tot.max_stretch, THIN_BALANCE_SLACK_MAX));
         h->report(st, "edges_before", edges_before);
         h->report(st, "edges_after", m->nb);
         h->report(st, "max_edge_over_hglob", over);

@@ -23,8 +23,11 @@ void thin_totals_add(thin_totals *t, const thin_block_result *r)
     t->matched += r->matched;
     t->removed += r->removed;
     t->partnered += r->partnered;
+    t->approximate += r->approximate;
     if (r->max_deviation > t->max_deviation)
         t->max_deviation = r->max_deviation;
+    if (r->max_stretch > t->max_stretch)
+        t->max_stretch = r->max_stretch;
 }
 
 double thin_closest_on_segment(const double *a, const double *b, const double *p, double q[2])
@@ -66,6 +69,7 @@ typedef struct image {
     int32_t edge;    /* chain edge holding q */
     nof_idx at;      /* chain vertex position the image coincides with, or NOF_NONE */
     int move;        /* MOVE_*: how the image came to sit on vertex `at` */
+    int no_snap;     /* sitting on a close vertex made a new edge too long: do not */
     double move_to[2];
 } image;
 
@@ -308,6 +312,7 @@ static int image_of(block *b, nof_idx p, image *out, int *found)
         return 0;
     out->src = p;
     out->move = 0;
+    out->no_snap = 0;
     /* parallel: every source edge at p against the target edge(s) at q */
     double tt[2][2];
     int ntt = 0;
@@ -591,15 +596,10 @@ static int replace_source(const block *b, nof_idx src, const double *x, double l
     const nof_mesh *m = b->m;
     if (m->pflags[src] & NOF_PF_INPUT)
         return 0;
-    nof_idx nb_[2];
-    int n = 0;
-    for (int32_t i = 0; i < b->g.ninc[src]; i++) {
-        if (n == 2 || b->g.ninc[src] != 2)
-            return 0;
-        nb_[n++] = boundary_grid_other(m, b->g.inc[src][i], src);
-    }
-    if (n != 2)
+    if (b->g.ninc[src] != 2)
         return 0;
+    const nof_idx e_[2] = {b->g.inc[src][0], b->g.inc[src][1]};
+    const nof_idx nb_[2] = {boundary_grid_other(m, e_[0], src), boundary_grid_other(m, e_[1], src)};
     const double *xs = m->xyz + 2 * src, *x0 = m->xyz + 2 * nb_[0], *x1 = m->xyz + 2 * nb_[1];
     if (point_segment_distance(xs, x0, x1) > limit)
         return 0;
@@ -608,9 +608,13 @@ static int replace_source(const block *b, nof_idx src, const double *x, double l
         const double *far = k ? x1 : x0;
         double q[2];
         const double u = thin_closest_on_segment(far, xs, x, q);
-        if (!(u > 0.05))
+        if (!(u > 0.05 && u < 1)) /* u = 1: the foot is beyond this edge, not a move */
             continue;
         const double d = dist2d(q, x);
+        /* the two source edges must stay within their hglob */
+        if (!(dist2d(q, x0) <= b->g.cap[e_[0]] * (1 + 1e-12)) ||
+            !(dist2d(q, x1) <= b->g.cap[e_[1]] * (1 + 1e-12)))
+            continue;
         if (d < best) {
             best = d;
             to[0] = q[0];
@@ -618,6 +622,26 @@ static int replace_source(const block *b, nof_idx src, const double *x, double l
         }
     }
     return best < HUGE_VAL;
+}
+
+/* hglob of the target between chain parameters s0 and s1: the cap of the old chain edge
+ * holding their middle (the shorter way round on a closed chain). */
+static double chain_cap_between(const block *b, int32_t c, double s0, double s1)
+{
+    const nof_idx k0 = b->voff[c], ne = chain_edges(b, c);
+    const double L = chain_length(b, c);
+    double mid = 0.5 * (s0 + s1);
+    if (b->closed[c] && fabs(s1 - s0) > 0.5 * L)
+        mid = fmod(mid + 0.5 * L, L);
+    nof_idx a = 0, z = ne - 1; /* last edge e with cpar[k0 + e] <= mid */
+    while (a < z) {
+        const nof_idx e = a + (z - a + 1) / 2;
+        if (b->cpar[k0 + e] <= mid)
+            a = e;
+        else
+            z = e - 1;
+    }
+    return b->g.cap[b->cent[k0 + a]];
 }
 
 /* May the target point at chain position pos be re-placed along its own straight run?
@@ -679,7 +703,7 @@ static void plan_chain(block *b, chain_plan *cp, int32_t c, int move_input)
                     im->at = pos;
                     break;
                 }
-                if (!(dv <= 0.3 * gap))
+                if (!(dv <= 0.3 * gap) || im->no_snap)
                     continue;
                 const double limit = deviation_limit(b, im->d);
                 if (replace_source(b, im->src, xv, limit, im->move_to))
@@ -707,6 +731,33 @@ static void plan_chain(block *b, chain_plan *cp, int32_t c, int move_input)
                 cp->moved_by[last_at] = i;
         }
         make_list(b, cp, c);
+        /* an image sitting on a close vertex (not exactly on it) changes the length of the
+         * new edges there: they must stay within the target's hglob */
+        for (nof_idx i = 0; i < cp->nlist; i++) {
+            const entry *en = &cp->list[i];
+            if (en->pos == NOF_NONE)
+                continue;
+            nof_idx snapped = NOF_NONE;
+            for (nof_idx k = cp->i0; k < cp->i1 && snapped == NOF_NONE; k++)
+                if (b->img[k].at == en->pos &&
+                    dist2d(b->img[k].q, b->m->xyz + 2 * b->cvert[k0 + en->pos]) > 1e-9 * b->tl->thickness)
+                    snapped = k;
+            if (snapped == NOF_NONE)
+                continue;
+            for (int side = -1; side <= 1; side += 2) {
+                const nof_idx o = (nof_idx)(((int64_t)i + side + cp->nlist) % cp->nlist);
+                if (!b->closed[c] && (i + side < 0 || i + side >= cp->nlist))
+                    continue;
+                const entry *eo = &cp->list[o];
+                const double len = dist2d(entry_xy(b, cp, c, en), entry_xy(b, cp, c, eo));
+                if (len > chain_cap_between(b, c, en->s, eo->s) * (1 + 1e-12)) {
+                    b->img[snapped].no_snap = 1;
+                    changed = 1;
+                }
+            }
+        }
+        if (changed)
+            continue;
         /* removed vertices: distance to the new face */
         nof_idx cursor = 0;
         for (nof_idx pos = 0; pos < cp->nv && cp->nlist >= 2; pos++) {
@@ -785,7 +836,7 @@ static int init_plan(block *b, chain_plan *cp, int32_t c)
 }
 
 /* Partners on the source face for kept covered target points without an image. */
-static int insert_partners(block *b, chain_plan *plans, thin_block_result *res)
+static int insert_partners(block *b, chain_plan *plans, long *inserted)
 {
     nof_mesh *m = b->m;
     /* gather (source edge, parameter) pairs first: splitting renumbers nothing but adds */
@@ -847,7 +898,7 @@ static int insert_partners(block *b, chain_plan *plans, thin_block_result *res)
             if (n == 0 || ts[a] > ts[n - 1])
                 ts[n++] = ts[a];
         rc = boundary_grid_split_many(&b->g, f[i].j, n + 1, ts, NULL);
-        res->inserted += n;
+        *inserted += n;
     }
     free(f);
     return rc;
@@ -920,9 +971,10 @@ static int rebuild_chains(block *b, chain_plan *plans, thin_block_result *res)
                 continue;
             const nof_idx v = b->cvert[b->voff[c] + im->at];
             if (im->move == MOVE_SOURCE) {
+                /* a partner inserted in an earlier round sits at the foot already */
+                res->replaced += dist2d(m->xyz + 2 * im->src, im->move_to) > 1e-9 * b->tl->thickness;
                 m->xyz[2 * im->src] = im->move_to[0];
                 m->xyz[2 * im->src + 1] = im->move_to[1];
-                res->replaced++;
             } else if (im->move == MOVE_TARGET) {
                 m->xyz[2 * v] = im->q[0];
                 m->xyz[2 * v + 1] = im->q[1];
@@ -1020,25 +1072,54 @@ int thin_match_block(const nof_host *h, nof_stage *st, nof_mesh *m, const nof_th
                      ra->name, rb->name, rc_->name, nsrc == 0 ? ra->name : rb->name,
                      nsrc == 0 ? rb->name : rc_->name);
     }
-    /* refine the source until its images respect the target's hglob (lengths only
-     * shrink, so this ends; a few rounds suffice in practice) */
+    /* Rounds: images, then (a) split source edges whose images would exceed the target's
+     * hglob, or (b) plan the target and insert partners on the source for the points that
+     * stay; after either, re-balance and start again, so that the new source points get
+     * images of their own (a partner lies at the foot of its target point, so next round
+     * it sits on it).  Lengths only shrink; the round limit bounds the rare rest. */
     for (int round = 0; rc == 0; round++) {
+        const int last = round == 12;
         if ((rc = build_chains(&b)) || (rc = compute_images(&b)))
             break;
         long splits = 0;
-        if (round == 8 || (rc = refine_for_target(&b, &splits)) || splits == 0)
+        if (!last && (rc = refine_for_target(&b, &splits)))
             break;
-        res->refined += splits;
+        if (splits > 0) {
+            res->refined += splits;
+            if (balance)
+                rc = boundary_grid_balance(&b.g);
+            continue;
+        }
+        if (!(plans = calloc((size_t)b.nchains + 1, sizeof *plans))) {
+            rc = block_nomem(&b);
+            break;
+        }
+        for (int32_t c = 0; rc == 0 && c < b.nchains; c++)
+            if ((rc = init_plan(&b, &plans[c], c)) == 0)
+                plan_chain(&b, &plans[c], c, move_input);
+        long inserted = 0;
+        if (rc == 0)
+            rc = insert_partners(&b, plans, &inserted);
+        res->inserted += inserted;
+        if (rc || inserted == 0 || last)
+            break;
+        for (int32_t c = 0; c < b.nchains; c++)
+            free_plan(&plans[c]);
+        free(plans);
+        plans = NULL;
         if (balance)
             rc = boundary_grid_balance(&b.g);
     }
-    if (rc == 0 && !(plans = calloc((size_t)b.nchains + 1, sizeof *plans)))
-        rc = block_nomem(&b);
-    for (int32_t c = 0; rc == 0 && c < b.nchains; c++)
-        if ((rc = init_plan(&b, &plans[c], c)) == 0)
-            plan_chain(&b, &plans[c], c, move_input);
-    if (rc == 0)
-        rc = insert_partners(&b, plans, res);
+    /* how much mirroring stretches lengths (curved layers): the re-balancing allows it */
+    for (nof_idx j = 0; rc == 0 && j < m->nb; j++) {
+        int32_t c;
+        double lo, len;
+        if (!is_source(&b, j) || !edge_interval(&b, j, &c, &lo, &len))
+            continue;
+        const double l = boundary_grid_length(m, j);
+        const double img = dist2d(b.img[b.img_of[m->bverts[2 * j]]].q, b.img[b.img_of[m->bverts[2 * j + 1]]].q);
+        res->max_stretch = fmax(res->max_stretch, fabs(img / l - 1));
+    }
     if (rc == 0) {
         res->matched = b.nimg;
         for (nof_idx i = 0; i < b.nimg; i++)

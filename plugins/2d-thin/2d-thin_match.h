@@ -16,13 +16,14 @@ typedef struct thin_block_result {
     long replaced_target;/* non-input points of B|C re-placed onto a close image */
     long approximate;    /* images accepted as partners of a close point that must stay */
     long refined;        /* A|B edges split so that their images respect B|C's hglob */
+    double max_stretch;  /* largest |image length / source length - 1| of a matched edge */
     double max_deviation;/* um: largest distance of a removed point from the new face */
     double min_thickness;/* um: thinnest matched spot */
 } thin_block_result;
 
 typedef struct thin_totals {
-    long matched, removed, partnered;
-    double max_deviation;
+    long matched, removed, partnered, approximate;
+    double max_deviation, max_stretch;
 } thin_totals;
 
 void thin_totals_add(thin_totals *t, const thin_block_result *r);

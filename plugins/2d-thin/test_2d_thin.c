@@ -12,6 +12,10 @@
 
 const nof_plugin *nof_plugin_entry(void);
 
+/* the smallest slack of the re-balancing after matching (2d-thin.c): ratios up to
+ * 2 (1 + slack) are accepted, slack reported as the figure balance_slack */
+#define THIN_SLACK 1e-3
+
 enum { R_LOWER = 1, R_LAYER = 2, R_UPPER = 3 };
 enum { M_SOURCE = 1, M_TARGET = 2, M_BOTTOM = 3, M_TOP = 4, M_SIDES = 5 };
 
@@ -113,7 +117,7 @@ static void test_flat_layer_matches(void **state)
     nof_mesh *before = nof_mesh_clone(m);
     assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, 0.01, 1.99, 0.01, NULL) > 1e-3);
     char msg[1024];
-    assert_int_equal(support_run(nof_plugin_entry(), NULL, thin_sizing, m, msg, sizeof msg), 0);
+    assert_int_equal(support_run(nof_plugin_entry(), "{\"move_input\": true}", thin_sizing, m, msg, sizeof msg), 0);
     assert_int_equal(support_pslg_conflicts(m), 0);
     assert_int_equal(support_grid_consistent(before, m), 0);
     /* every source point has its partner straight above it, and the faces did not move */
@@ -122,14 +126,15 @@ static void test_flat_layer_matches(void **state)
     assert_int_equal(count_marker_points(m, M_SOURCE), count_marker_points(m, M_TARGET));
     assert_true(support_face_distance(m, before, M_TARGET) < 1e-15);
     assert_true(support_face_distance(before, m, M_TARGET) < 1e-15);
-    assert_true(support_max_neighbour_ratio(m) <= 2 * (1 + 1e-12));
+    assert_true(support_max_neighbour_ratio(m) <= 2 * (1 + THIN_SLACK));
     /* the source face is untouched */
     assert_int_equal(count_marker_points(m, M_SOURCE), count_marker_points(before, M_SOURCE));
     nof_mesh_free(before);
     nof_mesh_free(m);
 }
 
-/* With move_input off the target's input vertices stay and get partners on the source. */
+/* With move_input off (the default) the target's input vertices stay and get partners on
+ * the source. */
 static void test_flat_layer_keeps_inputs(void **state)
 {
     (void)state;
@@ -166,7 +171,7 @@ static void test_concentric_arcs(void **state)
     nof_mesh *before = nof_mesh_clone(m);
     char msg[1024];
     nof_error err = {0};
-    nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
+    nof_stage *st = nof_stage_create(nof_plugin_entry(), "{\"move_input\": true}", sizing, m, &err);
     assert_non_null(st);
     assert_int_equal(nof_plugin_entry()->run(nof_host_get(), st, m), 0);
     const double matched = nof_stage_figure(st, "matched");
@@ -202,7 +207,7 @@ static void test_deviation_limit_keeps_bends(void **state)
     discretise(m, sizing);
     nof_mesh *before = nof_mesh_clone(m);
     char msg[1024];
-    assert_int_equal(support_run(nof_plugin_entry(), NULL, sizing, m, msg, sizeof msg), 0);
+    assert_int_equal(support_run(nof_plugin_entry(), "{\"move_input\": true}", sizing, m, msg, sizeof msg), 0);
     assert_int_equal(support_inputs_kept(before, m), 0);
     assert_true(support_face_distance(before, m, M_TARGET) < 1e-12);
     assert_int_equal(support_pslg_conflicts(m), 0);
@@ -273,9 +278,11 @@ static nof_mesh *ring(double r_in, double w, int n_out, int n_in, double phase)
     return m;
 }
 
-static void test_closed_ring(void **state)
+/* params: the stage's; hglob 0.02.  check_back: also every target point has a partner
+ * (with the arc's input vertices kept, re-balancing around the points that stay can add a
+ * few unmatched target points on this sharply curved ring, radius / width = 125) */
+static void run_closed_ring(const char *params, int check_back)
 {
-    (void)state;
     nof_mesh *m = ring(0.5, 0.004, 80, 57, 0.37);
     const char *sizing =
         "{\"global\": {\"hglob\": 0.02}, \"thinlayer\": [{\"regions\": [\"lower\", \"layer\", "
@@ -284,19 +291,29 @@ static void test_closed_ring(void **state)
     discretise(m, sizing);
     nof_mesh *before = nof_mesh_clone(m);
     assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, -3, 3, 0.01, NULL) > 1e-3);
-    char msg[1024];
-    assert_int_equal(support_run(nof_plugin_entry(), NULL, sizing, m, msg, sizeof msg), 0);
+    nof_error err = {0};
+    nof_stage *st = nof_stage_create(nof_plugin_entry(), params, sizing, m, &err);
+    assert_non_null(st);
+    assert_int_equal(nof_plugin_entry()->run(nof_host_get(), st, m), 0);
+    /* the foot of a point on the other face, curved at radius 0.5, is a fraction of the
+     * width off its partner; points that must both stay and lie close are partners up to
+     * 0.15 of the spacing */
+    const double tol = 0.25 * 0.004 + (nof_stage_figure(st, "approximate") > 0 ? 0.15 * 0.02 : 0);
+    const double slack = nof_stage_figure(st, "balance_slack");
+    assert_true(slack >= THIN_SLACK && slack <= 0.05);
+    nof_stage_destroy(st);
     assert_int_equal(support_pslg_conflicts(m), 0);
     assert_int_equal(support_grid_consistent(before, m), 0);
     /* all the way round, the seam included */
     long n = 0;
-    assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, -3, 3, 0.01, &n) < 1e-4);
+    assert_true(support_partner_offset(m, M_SOURCE, M_TARGET, -3, 3, 0.01, &n) <= tol);
+    if (check_back)
+        assert_true(support_partner_offset(m, M_TARGET, M_SOURCE, -3, 3, 0.01, NULL) <= tol);
     assert_int_equal(n, count_marker_points(m, M_SOURCE));
-    assert_int_equal(count_marker_points(m, M_SOURCE), count_marker_points(m, M_TARGET));
     assert_true(support_face_distance(before, m, M_TARGET) <= 0.001);
     assert_true(support_face_distance(m, before, M_TARGET) <= 0.001);
     assert_true(support_face_distance(m, before, M_SOURCE) < 1e-12);
-    assert_true(support_max_neighbour_ratio(m) <= 2 * (1 + 1e-12));
+    assert_true(support_max_neighbour_ratio(m) <= 2 * (1 + slack));
     /* the target is still one closed loop: every target point has two target edges */
     int *deg = calloc((size_t)m->np, sizeof *deg);
     for (nof_idx j = 0; j < m->nb; j++)
@@ -307,6 +324,13 @@ static void test_closed_ring(void **state)
     free(deg);
     nof_mesh_free(before);
     nof_mesh_free(m);
+}
+
+static void test_closed_ring(void **state)
+{
+    (void)state;
+    run_closed_ring("{\"move_input\": true}", 1); /* the arc's input vertices may go */
+    run_closed_ring(NULL, 0);                       /* they stay, partnered */
 }
 
 static void test_refusals(void **state)
@@ -384,23 +408,29 @@ static void test_random_layers(void **state)
         jittered(xt, nt);
         nof_mesh *m = sandwich(2, ns + 1, xs, rnd_source, nt + 1, xt, rnd_target, 0);
         char sizing[512];
+        const double hglob = rnd_d * pow(10, 1.5 * uniform());
         snprintf(sizing, sizeof sizing,
                  "{\"global\": {\"hglob\": %.17g}, \"thinlayer\": [{\"regions\": [\"lower\", "
                  "\"layer\", \"upper\"], \"thickness\": %.17g, \"deviationdist\": %.17g, "
                  "\"deviationportion\": 0.2, \"angle\": 10}]}",
-                 rnd_d * pow(10, 1.5 * uniform()), 2 * rnd_d, rnd_d / 4);
+                 hglob, 2 * rnd_d, rnd_d / 4);
         discretise(m, sizing);
         nof_mesh *before = nof_mesh_clone(m);
         mismatched += support_partner_offset(m, M_SOURCE, M_TARGET, 0.1, 1.9, 2 * rnd_d, NULL) > 0.25 * rnd_d;
-        char msg[1024];
-        const int rc = support_run(nof_plugin_entry(), NULL, sizing, m, msg, sizeof msg);
-        if (rc)
-            fail_msg("case %d: %s", c, msg);
+        nof_error err = {0};
+        nof_stage *st = nof_stage_create(nof_plugin_entry(), c % 2 ? "{\"move_input\": true}" : NULL,
+                                         sizing, m, &err);
+        assert_non_null(st);
+        if (nof_plugin_entry()->run(nof_host_get(), st, m))
+            fail_msg("case %d: %s", c, nof_stage_error(st));
+        /* fixed points that lie close are partners up to 0.15 of the spacing */
+        const double tol = 0.25 * rnd_d + (nof_stage_figure(st, "approximate") > 0 ? 0.15 * hglob : 0);
+        nof_stage_destroy(st);
         assert_int_equal(support_pslg_conflicts(m), 0);
         const double moved = fmax(support_face_distance(before, m, M_TARGET),
                                   support_face_distance(m, before, M_TARGET));
         const double offset = support_partner_offset(m, M_SOURCE, M_TARGET, 0.1, 1.9, 2 * rnd_d, NULL);
-        if (!(moved <= rnd_d / 4) || !(offset <= 0.25 * rnd_d))
+        if (!(moved <= rnd_d / 4) || !(offset <= tol))
             fail_msg("case %d (R %g, sign %g, d %g, %d/%d samples): moved %g, partner offset %g; %s",
                      c, rnd_R, rnd_sign, rnd_d, ns, nt, moved, offset, sizing);
         assert_true(support_face_distance(m, before, M_SOURCE) < 1e-12);

@@ -27,9 +27,8 @@ static int marker_named(const nof_mesh *m, const char *name)
     return -1;
 }
 
-static void test_thin_oxide(void **state)
+static void run_thin_oxide(const char *params, int exact_geometry)
 {
-    (void)state;
     const char *dir = getenv("NOF_GEOMETRY_DIR");
     char path[4096];
     snprintf(path, sizeof path, "%s/thin-oxide.poly", dir && *dir ? dir : "../shared/geometry");
@@ -51,7 +50,7 @@ static void test_thin_oxide(void **state)
     long looked = 0;
     const double before = support_partner_offset(m, si_ox, ox_poly, 0.02, 1.98, 0.01, &looked);
 
-    nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
+    nof_stage *st = nof_stage_create(nof_plugin_entry(), params, sizing, m, &err);
     assert_non_null(st);
     const nof_host *h = nof_host_get();
     int rc = nof_plugin_entry()->run(h, st, m);
@@ -76,11 +75,18 @@ static void test_thin_oxide(void **state)
         over = fmax(over, support_len(m, j) / s.hglob);
     }
     const double ratio = support_max_neighbour_ratio(m);
-    printf("thin-oxide: %ld face points, partner offset %.3g -> %.3g um, %.0f matched, "
+    printf("thin-oxide %s: %ld face points, partner offset %.3g -> %.3g um, %.0f matched, "
            "target moved %.3g um (reported %.3g), source moved %.3g um, edge/hglob %.6f, "
            "neighbour ratio %.4f\n",
-           n, before, after, matched, moved_target, dev, moved_source, over, ratio);
-    assert_true(looked > 100 && n == looked);
+           params ? params : "", n, before, after, matched, moved_target, dev, moved_source, over,
+           ratio);
+    if (exact_geometry)
+        assert_true(moved_target < 1e-12);
+    assert_true(looked > 100 && n >= looked);
+    /* and the other way round: every point of the oxide|poly face has one across */
+    const double back = support_partner_offset(m, ox_poly, si_ox, 0.02, 1.98, tl.thickness, NULL);
+    printf("  oxide|poly -> silicon|oxide partner offset %.3g um\n", back);
+    assert_true(back <= 0.1 * tl.deviationdist);
     assert_true(before > 1e-3);                   /* the faces did not match before */
     assert_true(after <= 0.1 * tl.deviationdist); /* and do now (the foot on the new face
                                                   * is a hair off the image) */
@@ -89,7 +95,7 @@ static void test_thin_oxide(void **state)
     assert_true(dev <= tl.deviationdist);
     assert_true(moved_source < 1e-12);
     assert_true(over <= 1 + 1e-12);
-    assert_true(ratio <= 2 * (1 + 1e-12));
+    assert_true(ratio <= 2 * (1 + nof_stage_figure(st, "balance_slack")));
     assert_int_equal(support_pslg_conflicts(m), 0);
     /* input vertices off the target face are all kept */
     for (nof_idx i = 0; i < grid->np; i++) {
@@ -114,6 +120,22 @@ static void test_thin_oxide(void **state)
     cJSON_Delete(suggested);
     nof_mesh_free(grid);
     nof_mesh_free(m);
+}
+
+/* the default keeps every input vertex: the geometry stays exactly, the points that stay
+ * get partners */
+static void test_thin_oxide(void **state)
+{
+    (void)state;
+    run_thin_oxide(NULL, 1);
+}
+
+/* move_input on (the thesis' variant): input vertices of the oxide|poly arc go, within
+ * deviationdist */
+static void test_thin_oxide_move_inputs(void **state)
+{
+    (void)state;
+    run_thin_oxide("{\"move_input\": true}", 0);
 }
 
 /* Marker of the interface between regions x and y (-1 when none). */
@@ -170,7 +192,7 @@ static void check_geometry(const char *path)
            strrchr(path, '/') ? strrchr(path, '/') + 1 : path, nof_stage_figure(st, "matched"),
            worst_move, worst_limit, nof_stage_figure(st, "balance_points"), ratio);
     if (gs.balance)
-        assert_true(ratio <= 2 * (1 + 1e-12));
+        assert_true(ratio <= 2 * (1 + nof_stage_figure(st, "balance_slack")));
     assert_int_equal(support_pslg_conflicts(m), 0);
     nof_stage_destroy(st);
     cJSON_free(sizing);
@@ -203,6 +225,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_thin_oxide),
+        cmocka_unit_test(test_thin_oxide_move_inputs),
         cmocka_unit_test(test_every_thinlayer_geometry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

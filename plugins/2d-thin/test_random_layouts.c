@@ -14,6 +14,7 @@
 
 const nof_plugin *nof_plugin_entry(void);
 
+
 static void thin_row_layout(support_layout *L, double d)
 {
     L->nx = 2 + support_below(4);
@@ -92,7 +93,8 @@ static void test_random_thin_rows(void **state)
         assert_int_equal(support_discretise(nof_plugin_entry(), m, sizing), 0);
         nof_mesh *before = nof_mesh_clone(m);
         nof_error err = {0};
-        nof_stage *st = nof_stage_create(nof_plugin_entry(), NULL, sizing, m, &err);
+        nof_stage *st = nof_stage_create(nof_plugin_entry(), c % 2 ? "{\"move_input\": true}" : NULL,
+                                          sizing, m, &err);
         assert_non_null(st);
         const int rc = nof_plugin_entry()->run(h, st, m);
         if (rc == NOF_EINVAL && strstr(nof_stage_error(st), "share no interface")) {
@@ -113,7 +115,7 @@ static void test_random_thin_rows(void **state)
         assert_int_equal(support_pslg_conflicts(m), 0);
         assert_int_equal(support_grid_consistent(before, m), 0);
         const double ratio = support_max_neighbour_ratio(m);
-        if (!(ratio <= 2 * (1 + 1e-12)))
+        if (!(ratio <= 2 * (1 + nof_stage_figure(st, "balance_slack"))))
             fail_msg("case %d: neighbour ratio %g (%s)", c, ratio, sizing);
         for (nof_idx j = 0; j < m->nb; j++) {
             nof_boundary_sizing s;
