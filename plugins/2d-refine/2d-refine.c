@@ -19,9 +19,9 @@
  * the refinement too; whatever could not be refined is reported.
  *
  * The anisotropic layers of normal offsetting (triangles whose three points all carry a
- * layer and whose longest edge exceeds layer_anisotropy times the shortest) are exempt
- * from the angle criterion, and edges between layer points from the degree criterion,
- * unless refine_layers is set: their long thin triangles are what the layers are for,
+ * layer and whose longest edge exceeds layer_anisotropy times the shortest) are held to
+ * the global maxangle only, not to the region's or material's, and edges between layer
+ * points are exempt from the degree criterion, unless refine_layers is set: their long thin triangles are what the layers are for,
  * and a Voronoi centre inside a layer would split its front edges.  DEVSIM computes couplings from unsigned
  * circumcentre distances, so obtuse triangles hurt there: material_maxangle caps maxangle
  * per material (e.g. "Silicon=90"), and the report counts obtuse triangles per region.
@@ -51,10 +51,11 @@ static const nof_param_decl refine_params[] = {
                          .doc = "apply the angle and degree criteria inside the anisotropic "
                                 "layers too (destroys their anisotropy)"},
     [P_LAYER_ANISOTROPY] = {"layer_anisotropy", NOF_PT_REAL, "", .def = 4, .min = 1, .max = 1e12,
-                            .doc = "a layer triangle counts as anisotropic (exempt from the "
-                                   "angle criterion) when its longest edge exceeds this "
-                                   "multiple of its shortest; near-isotropic layer triangles "
-                                   "(corner fans, the last layers) are refined like the rest"},
+                            .doc = "a layer triangle counts as anisotropic (held to the global "
+                                   "maxangle only, not the region's or material's) when its "
+                                   "longest edge exceeds this multiple of its shortest; "
+                                   "near-isotropic layer triangles (corner fans, the last "
+                                   "layers) are refined like the rest"},
     [P_MAX_ITERATIONS] = {"max_iterations", NOF_PT_INT, "", .def = 2000000, .min = 1,
                           .max = 2000000000,
                           .doc = "when a region's maxangle is below 120 degrees (termination "
@@ -208,11 +209,14 @@ static int exempt(const refine *r, const nof_idx v[3], const double l[3])
     return hi > r->layer_aniso2 * lo;
 }
 
-/* 1 when the angle at p[j] (opposite edge j, squared lengths l) exceeds maxangle. */
-static int angle_exceeds(const refine *r, const region_limits *lim, const double *const p[3],
-                         const double l[3], int j)
+/* 1 when the angle at p[j] (opposite edge j, squared lengths l) exceeds the maxangle of
+ * lim; anisotropic layer triangles are held to the global maxangle only. */
+static int angle_exceeds(const refine *r, const region_limits *lim, const nof_idx v[3],
+                         const double *const p[3], const double l[3], int j)
 {
     const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+    if (exempt(r, v, l))
+        lim = &r->fallback;
     if (lim->maxangle == 90) /* exact: p[j] strictly inside the diametral circle */
         return r->h->pred->in_diametral(2, p[j1], p[j2], p[j]) > 0;
     const double c = (l[j1] + l[j2] - l[j]) / (2 * sqrt(l[j1] * l[j2]));
@@ -246,9 +250,7 @@ static nof_idx bad_edge(const refine *r, nof_idx t, int *why)
         *why = WHY_LONG;
         return 3 * t + jmax;
     }
-    if (exempt(r, v, l))
-        return NOF_NONE;
-    if (angle_exceeds(r, lim, p, l, jmax)) {
+    if (angle_exceeds(r, lim, v, p, l, jmax)) {
         *why = WHY_ANGLE;
         return 3 * t + jmax;
     }
@@ -539,7 +541,7 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
         if (!corner)
             s->max_angle_off_corners = fmax(s->max_angle_off_corners, a);
         s->too_long += l[jmax] > lim->maxedge2;
-        s->too_obtuse += !exempt(r, v, l) && angle_exceeds(r, lim, p, l, jmax);
+        s->too_obtuse += angle_exceeds(r, lim, v, p, l, jmax);
     }
     int64_t too_long = 0, too_obtuse = 0;
     char key[160];

@@ -6,7 +6,8 @@
 #   - run (the pipeline's own exact check requires a BMCDT),
 #   - pass the independent verifier (/work/shared/tools/verify/verify.py) with no
 #     negative Box coupling,
-#   - leave nothing unrefined in 2d-refine (edge lengths, angles) within its budget.
+#   - leave nothing unrefined in 2d-refine (edge lengths, angles) within its budget,
+#   - have no angle above the sidecar's global maxangle away from input corners.
 # It prints the median first-layer anisotropy and the fraction of front edges kept.
 #   NOF_E2E_2D_COUNT  number of geometries (default 500; 50 with NOF_TEST_QUICK)
 #   NOF_E2E_2D_FIRST  first geometry number (default 0): a failing case is gen-<k>
@@ -47,7 +48,30 @@ import contextlib, io, json, os, statistics, sys
 tmp, first, n, vdir = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 sys.path.insert(0, vdir)
 import verify  # the independent verifier, run in this one process for all meshes
-bad, aniso, kept, points = 0, [], [], []
+import meshio
+import numpy as np
+
+
+def largest_angle_off_corners(msh, poly):
+    """Largest triangle angle (degrees) over triangles without an input vertex."""
+    lines = [l.split() for l in open(poly) if l.strip() and not l.startswith("#")]
+    nv = int(lines[0][0])
+    corners = {(float(l[1]), float(l[2])) for l in lines[1:1 + nv]}
+    m = meshio.read(msh)
+    P = m.points[:, :2]
+    T = np.concatenate([c.data for c in m.cells if c.type == "triangle"])
+    at_corner = np.array([(x, y) in corners for x, y in P])
+    T = T[~at_corner[T].any(axis=1)]
+    a, b, c = P[T[:, 0]], P[T[:, 1]], P[T[:, 2]]
+    worst = 0.0
+    for p, q, r in ((a, b, c), (b, c, a), (c, a, b)):
+        u, w = q - p, r - p
+        cos = (u * w).sum(1) / np.sqrt((u * u).sum(1) * (w * w).sum(1))
+        worst = max(worst, float(np.degrees(np.arccos(np.clip(cos, -1, 1))).max(initial=0)))
+    return worst
+
+
+bad, aniso, kept, points, angles = 0, [], [], [], []
 for k in range(first, first + n):
     msh, rep = f"{tmp}/gen-{k}.msh", f"{tmp}/gen-{k}.report.json"
     if not os.path.exists(msh):
@@ -65,6 +89,13 @@ for k in range(first, first + n):
                                            "stopped_by_budget", "unsplittable_edges")}
     if any(left.values()):
         print(f"FAIL gen-{k}: 2d-refine left {left}")
+        bad += 1
+    side = json.load(open(f"{tmp}/gen-{k}.json"))
+    limit = side.get("suggested", {}).get("global", {}).get("maxangle", 150)
+    worst = largest_angle_off_corners(msh, f"{tmp}/gen-{k}.poly")
+    angles.append(worst)
+    if worst > limit + 1e-6:
+        print(f"FAIL gen-{k}: largest angle {worst:.2f} > maxangle {limit} away from input corners")
         bad += 1
     b = fig.get("2d-bmcdt", {})
     if b.get("front_edges"):
@@ -87,7 +118,8 @@ for k in range(first, first + n):
 med = lambda v: statistics.median(v) if v else float("nan")
 print(f"verified {n} meshes: {bad} failed; median points {med(points):.0f}; first-layer |e|/h "
       f"median {med(aniso):.3g} (p10 {sorted(aniso)[len(aniso) // 10] if aniso else float('nan'):.3g}); "
-      f"front edges kept: median {med(kept):.3f}, min {min(kept) if kept else float('nan'):.3f}")
+      f"front edges kept: median {med(kept):.3f}, min {min(kept) if kept else float('nan'):.3f}; "
+      f"largest angle off input corners: max {max(angles) if angles else float('nan'):.1f}")
 sys.exit(1 if bad else 0)
 EOF
 if [ "$fail" -ne 0 ]; then
