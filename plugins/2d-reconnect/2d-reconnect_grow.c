@@ -638,6 +638,12 @@ static int init_front(rg *g)
     if (rc)
         goto done;
     g->fig->front_edges0 = g->ne;
+    for (int32_t j = 0; j < 2 * g->nb0; j++)
+        if (g->grows[j] && g->bsize[j].subdivide > 0) {
+            h->log(g->st, NOF_LOG_WARN, "2d-reconnect: subdivide (anisotropy enhancement) is "
+                   "not implemented in this flow; the layers are grown as given");
+            break;
+        }
     /* link along each region's boundary: the next locked edge around the head */
     de = malloc((size_t)(g->ne + 1) * sizeof *de);
     if (!de) {
