@@ -459,14 +459,36 @@ static int vertex_inside(const refine *r, nof_idx v)
     return 0;
 }
 
+/* Triangles (outside ones included) around every vertex: an upper bound of its degree,
+ * from one pass over the triangles, so that only the few candidates walk their stars.
+ * NULL when out of memory. */
+static int32_t *star_sizes(const refine *r)
+{
+    const nof_idx nv = r->k->nvertices(r->e.dt), nt = r->k->ntriangles(r->e.dt);
+    int32_t *n = calloc((size_t)nv + 1, sizeof *n);
+    if (!n)
+        return NULL;
+    for (nof_idx t = 0; t < nt; t++)
+        for (int i = 0; i < 3; i++) {
+            nof_idx v = r->k->tri_vertex(r->e.dt, t, i);
+            if (v >= 0)
+                n[v]++;
+        }
+    return n;
+}
+
 /* One sweep over the nodes with too many edges; returns how many edges it destroyed. */
 static int64_t degree_sweep(refine *r)
 {
     int64_t destroyed = 0;
     const nof_idx nv = r->k->nvertices(r->e.dt);
+    int32_t *bound = star_sizes(r);
+    if (!bound)
+        return r->h->fail(r->st, NOF_ENOMEM, "2d-refine: out of memory");
     for (nof_idx v = 0; v < nv && !r->stopped; v++) {
         nof_idx far;
-        if (degree(r, v, &far) <= r->max_degree || far < 0 || !vertex_inside(r, v))
+        if (bound[v] <= r->max_degree || degree(r, v, &far) <= r->max_degree || far < 0 ||
+            !vertex_inside(r, v))
             continue;
         if (!r->refine_layers && in_layers(r, v) && in_layers(r, far))
             continue;
@@ -478,10 +500,13 @@ static int64_t degree_sweep(refine *r)
         int what, rc = destroy(r, h, &what);
         if (rc == 0)
             rc = run_queue(r);
-        if (rc)
+        if (rc) {
+            free(bound);
             return rc;
+        }
         destroyed++;
     }
+    free(bound);
     return destroyed;
 }
 
@@ -568,12 +593,14 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
                   i < r->nreg ? r->reg[i].maxangle : r->fallback.maxangle);
     }
     int64_t high_degree = 0;
-    for (nof_idx v = 0; v < k->nvertices(r->e.dt); v++) {
+    int32_t *bound = star_sizes(r);
+    for (nof_idx v = 0; bound && v < k->nvertices(r->e.dt); v++) {
         nof_idx far;
-        if (degree(r, v, &far) > r->max_degree && vertex_inside(r, v) &&
+        if (bound[v] > r->max_degree && degree(r, v, &far) > r->max_degree && vertex_inside(r, v) &&
             !(!r->refine_layers && in_layers(r, v) && in_layers(r, far)))
             high_degree++;
     }
+    free(bound);
     free(rs);
     const nof_idx added = k->nvertices(r->e.dt) - np_before;
     r->h->report(r->st, "points_added", added);
