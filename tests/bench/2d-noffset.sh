@@ -15,7 +15,7 @@
 #   BUILD=build sh tests/bench/2d-noffset.sh [RUNS] [SCALES]
 BUILD=${BUILD:-build}
 RUNS=${1:-3}
-SCALES=${2:-"1 2 4 8 12 16"}
+SCALES=${2:-"1 2 4 8 16 32"}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 noffset=$top/$BUILD/bin/noffset
 geo=${NOF_GEOMETRY_DIR:-/work/shared/geometry}
