@@ -92,6 +92,13 @@ static int surf_add(deltri *d, nof_idx a, nof_idx b, nof_idx c, int32_t marker)
 
 static const double *P(const deltri *d, nof_idx i) { return d->h->dt3->point(d->dt, i); }
 
+static double dist2(const double *p, const double *q)
+{
+    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+           (p[2] - q[2]) * (p[2] - q[2]);
+}
+
+
 /* The apexes of the two tetrahedra at face code `face` (NOF_NONE for a hull side). */
 static void face_apexes(const deltri *d, nof_idx face, nof_idx apex[2])
 {
@@ -177,12 +184,6 @@ static nof_idx split_mid(const deltri *d, nof_idx a, nof_idx b)
     split_rec k = {a < b ? a : b, a < b ? b : a, 0};
     const split_rec *r = bsearch(&k, d->sp, (size_t)d->nsp, sizeof *d->sp, cmp_split);
     return r ? r->mid : NOF_NONE;
-}
-
-static double dist2(const double *p, const double *q)
-{
-    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-           (p[2] - q[2]) * (p[2] - q[2]);
 }
 
 /* Bisects the queued edges: their midpoints go into the triangulation (one batch) and the
@@ -342,16 +343,30 @@ static int opposite_in_plane(const deltri *d, nof_idx a, nof_idx b, nof_idx c, n
     return 0;
 }
 
+/* Coplanarity of the two triangles at edge ab (third vertices c and x): 2 exactly, 1 up to
+ * the rounding of a facet written as planar (the file format only promises 1e-12 of the
+ * facet's size; the boundary triangles do not say which facet they came from), 0 not. */
+static int coplanar_pair(const deltri *d, nof_idx a, nof_idx b, nof_idx c, nof_idx x)
+{
+    double o = d->h->pred->orient3d(P(d, a), P(d, b), P(d, c), P(d, x));
+    if (o == 0)
+        return 2;
+    double l = fmax(fmax(dist2(P(d, a), P(d, b)), dist2(P(d, a), P(d, c))),
+                    fmax(dist2(P(d, a), P(d, x)), dist2(P(d, b), P(d, x))));
+    return fabs(o) <= 1e-10 * l * sqrt(l) ? 1 : 0;
+}
+
 /* An edge between exactly two coplanar surface triangles of one marker is a diagonal of a
  * planar patch: it may be flipped.  Every other edge (fold, marker change, border, three
- * or more triangles) is a constraint of the surface. */
+ * or more triangles) is a constraint of the surface.  Returns the coplanarity (2 exact,
+ * 1 facet rounding) of a flippable edge, 0 for a constraint. */
 static int flippable(const deltri *d, const edge_rec *e, size_t i, size_t j)
 {
     if (j - i != 2 || d->s.marker[e[i].tri] != d->s.marker[e[i + 1].tri])
         return 0;
     const nof_idx *t0 = d->s.tri + 3 * e[i].tri, *t1 = d->s.tri + 3 * e[i + 1].tri;
-    nof_idx x = third_vertex(t1, e[i].a, e[i].b);
-    return d->h->pred->orient3d(P(d, t0[0]), P(d, t0[1]), P(d, t0[2]), P(d, x)) == 0;
+    return coplanar_pair(d, e[i].a, e[i].b, third_vertex(t0, e[i].a, e[i].b),
+                         third_vertex(t1, e[i].a, e[i].b));
 }
 
 /* Lawson flips in the planar patches until every diagonal is Delaunay in its plane. */
@@ -409,7 +424,9 @@ static int fold_pass(deltri *d, int *changed)
         size_t j = i + 1;
         while (j < ne && e[j].a == e[i].a && e[j].b == e[i].b)
             j++;
-        if (!flippable(d, e, i, j) && !edge_ok(d, e[i].a, e[i].b, &rc) && !rc) {
+        /* a constraint edge, or a diagonal that is not exactly flat (a feature edge of the
+         * BMCDT all the same) */
+        if (flippable(d, e, i, j) != 2 && !edge_ok(d, e[i].a, e[i].b, &rc) && !rc) {
             rc = queue_split(d, e[i].a, e[i].b);
             *changed = 1;
         }
