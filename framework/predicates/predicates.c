@@ -16,7 +16,8 @@
  * rounded differences as an expansion, exact when the differences were exact.  For
  * orient2d and orient3d, inexact differences go on to Shewchuk's B estimate and stage C
  * (first-order tail terms) with his bounds; for incircle, insphere and in_diametral they
- * go straight to stage D, which is faster there than long tail expansions (measured).
+ * go straight to stage D, which is faster there than long tail expansions (measured);
+ * incircle and insphere also prefer D when the integers fit in one limb.
  * Stage D (integers): all coordinates as integers in units of 2^lsb, any finite input.
  * in_equatorial (degree 6, rarely hot) goes from the filter straight to stage D.
  */
@@ -261,6 +262,12 @@ static int combine3(const double *e1, int n1, double z1, const double *e2, int n
     return pred_exp_sum(m12, t12, m3, t3, h);
 }
 
+/* Whether stage D's coordinate differences fit in one 64-bit limb. */
+static int one_limb(const coord_range *r)
+{
+    return r->top - r->lsb <= 62;
+}
+
 static int all_zero(const double *t, int n)
 {
     for (int i = 0; i < n; i++)
@@ -324,9 +331,10 @@ static double incircle_exact(const double *pa, const double *pb, const double *p
             pred_exp_diff_tail(a[0], d[0], adx), pred_exp_diff_tail(a[1], d[1], ady),
             pred_exp_diff_tail(b[0], d[0], bdx), pred_exp_diff_tail(b[1], d[1], bdy),
             pred_exp_diff_tail(c[0], d[0], cdx), pred_exp_diff_tail(c[1], d[1], cdy)};
-        /* with inexact differences the integer stage is faster than expansions with
-         * tail terms (measured: docs/predicates.md) */
-        if (all_zero(t, 6)) {
+        /* The expansion is exact when the differences are; but with inexact ones, or
+         * coordinates that are one-limb integers, stage D is faster (measured:
+         * docs/predicates.md). */
+        if (all_zero(t, 6) && !one_limb(&r)) {
             double bc[4], ca[4], ab[4], adet[32], bdet[32], cdet[32], abdet[64], det_e[96];
             int nbc = pred_exp_two_two_diff(bdx, cdy, cdx, bdy, bc);
             int nca = pred_exp_two_two_diff(cdx, ady, adx, cdy, ca);
@@ -538,8 +546,8 @@ static double insphere_exact(const double *pa, const double *pb, const double *p
                 v[k][j] = x[3 * k + j] - e[j];
                 t[3 * k + j] = pred_exp_diff_tail(x[3 * k + j], e[j], v[k][j]);
             }
-        /* with inexact differences the integer stage is faster (docs/predicates.md) */
-        if (!all_zero(t, 12))
+        /* as in incircle_exact */
+        if (!all_zero(t, 12) || one_limb(&r))
             return insphere_big(x, r.lsb + s, s);
         static const int pair[6][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}, {1, 3}};
         double m[6][4];

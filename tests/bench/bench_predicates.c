@@ -3,8 +3,11 @@
  *   near     points rounded onto a line/circle/plane/sphere (nearly degenerate; the
  *            differences are inexact, so the tail stages decide)
  *   grid     small integers: many exact degeneracies, exact differences
- *   box      corners of thin axis-aligned rectangles/boxes (aspect 1e4..1e8) far from the
- *            origin: exactly cocircular/cospherical with inexact differences (worst case)
+ *   box      corners of thin axis-aligned rectangles/boxes (aspect 1e4..1e8) near 1000:
+ *            exactly cocircular/cospherical, with exact differences
+ *   offset   corners of thin rotated rectangles/boxes (aspect 1e4..1e8), as normal
+ *            offsetting makes them: rounded, so nearly cocircular/cospherical/coplanar/
+ *            right-angled with inexact differences
  * Times are CPU time of this process (the machine is shared), best of several rounds.
  * Usage: bench_predicates [seconds per measurement, default 0.2] */
 #include <math.h>
@@ -35,8 +38,8 @@ static double rng_range(double lo, double hi)
     return lo + (hi - lo) * rng_unit();
 }
 
-enum family { RANDOM, NEAR, GRID, BOX, NFAMILIES };
-static const char *family_name[NFAMILIES] = {"random", "near", "grid", "box"};
+enum family { RANDOM, NEAR, GRID, BOX, OFFSET, NFAMILIES };
+static const char *family_name[NFAMILIES] = {"random", "near", "grid", "box", "offset"};
 
 enum pred { ORIENT2D, INCIRCLE, ORIENT3D, INSPHERE, DIAMETRAL2, DIAMETRAL3, EQUATORIAL, NPREDS };
 static const char *pred_name[NPREDS] = {"orient2d", "incircle", "orient3d", "insphere",
@@ -56,6 +59,46 @@ static void unit_vector(int dim, double *v)
         v[j] /= n;
 }
 
+/* Corner k (bit j: + size[j] along axis j) of a thin box with a random orientation. */
+static void rotated_box_corners(int dim, double corner[8][3])
+{
+    double axis[3][3], size[3], origin[3];
+    for (int j = 0; j < dim; j++) {
+        origin[j] = 100.0 * rng_range(-1, 1);
+        size[j] = j == dim - 1 ? pow(10.0, -rng_range(4, 8)) : rng_range(0.5, 1);
+    }
+    /* Gram-Schmidt on random vectors */
+    for (int i = 0; i < dim; i++) {
+        unit_vector(dim, axis[i]);
+        for (int k = 0; k < i; k++) {
+            double d = 0;
+            for (int j = 0; j < dim; j++)
+                d += axis[i][j] * axis[k][j];
+            for (int j = 0; j < dim; j++)
+                axis[i][j] -= d * axis[k][j];
+        }
+        double len = 0;
+        for (int j = 0; j < dim; j++)
+            len += axis[i][j] * axis[i][j];
+        len = sqrt(len) + 1e-300;
+        for (int j = 0; j < dim; j++)
+            axis[i][j] /= len;
+    }
+    for (int k = 0; k < (1 << dim); k++)
+        for (int j = 0; j < dim; j++) {
+            double v = origin[j];
+            for (int i = 0; i < dim; i++)
+                if ((k >> i) & 1)
+                    v += size[i] * axis[i][j];
+            corner[k][j] = v;
+        }
+}
+
+/* Which corners of the rotated box each predicate gets: a rectangle, five box corners, a
+ * face, a diagonal with a right-angle corner, three face corners and the fourth. */
+static const int offset_corners[NPREDS][5] = {
+    {0, 1, 3}, {0, 1, 3, 2}, {0, 1, 3, 2}, {0, 1, 2, 4, 7}, {0, 3, 1}, {0, 7, 1}, {0, 1, 3, 2}};
+
 /* Fills one input set. */
 static void make_set(enum pred p, enum family f, double *x)
 {
@@ -70,6 +113,14 @@ static void make_set(enum pred p, enum family f, double *x)
         for (int i = 0; i < n; i++)
             x[i] = floor(rng_range(-3, 4));
         return;
+    case OFFSET: {
+        double corner[8][3];
+        rotated_box_corners(dim, corner);
+        for (int k = 0; k < npts; k++)
+            for (int j = 0; j < dim; j++)
+                x[k * dim + j] = corner[offset_corners[p][k]][j];
+        return;
+    }
     case BOX: {
         double lo[3], hi[3], len = 1.0;
         for (int j = 0; j < dim; j++) {
@@ -167,8 +218,10 @@ int main(int argc, char **argv)
     double budget = argc > 1 ? atof(argv[1]) : 0.2;
     static double sets[NSETS * MAXC];
     volatile double sink = 0;
-    printf("%-16s %10s %10s %10s %10s   (ns per call)\n", "predicate", family_name[0],
-           family_name[1], family_name[2], family_name[3]);
+    printf("%-16s", "predicate");
+    for (int f = 0; f < NFAMILIES; f++)
+        printf(" %10s", family_name[f]);
+    printf("   (ns per call)\n");
     for (int p = 0; p < NPREDS; p++) {
         printf("%-16s", pred_name[p]);
         for (int f = 0; f < NFAMILIES; f++) {
