@@ -12,6 +12,8 @@
 #   NOF_E2E_2D_COUNT  number of geometries (default 500; 50 with NOF_TEST_QUICK)
 #   NOF_E2E_2D_FIRST  first geometry number (default 0): a failing case is gen-<k>
 #   NOF_E2E_2D_KEEP   keep the work folder (its path is printed)
+#   NOF_E2E_2D_SNAPSHOT  copy bin/ and plugins/ to the work folder first, so that builds
+#                     running at the same time cannot swap the binaries under the suite
 set -u
 BUILD=${BUILD:-build}
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -25,6 +27,10 @@ if [ ! -x /usr/bin/python3 ] || [ ! -f "$verify/verify.py" ]; then
 fi
 tmp=$(mktemp -d)
 if [ -n "${NOF_E2E_2D_KEEP:-}" ]; then echo "work folder: $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
+if [ -n "${NOF_E2E_2D_SNAPSHOT:-}" ]; then
+    mkdir -p "$tmp/snap" && cp -r "$top/$BUILD/bin" "$top/$BUILD/plugins" "$tmp/snap/" || exit 1
+    noffset="$tmp/snap/bin/noffset"
+fi
 /usr/bin/python3 "$top/tests/e2e/2d-random-geometry.py" "$tmp" "$first" "$N" || {
     echo "FAIL 2d-random: geometry generator"
     exit 1
