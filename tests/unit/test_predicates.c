@@ -887,6 +887,91 @@ static void test_extremes(void **state)
     assert_int_equal(mismatches, 0);
 }
 
+/* The reference point at the origin makes every difference exact, so the expansion stage
+ * B decides, also with a wide spread of magnitudes (many limbs for stage D). */
+static void test_exact_differences(void **state)
+{
+    (void)state;
+    mismatches = 0;
+    double p[15];
+    for (int rep = 0; rep < 300000; rep++) {
+        int spread = rng_int(80);
+        for (int i = 0; i < 15; i++)
+            p[i] = rng_int(5) ? wild_double(rng_int(40) - 20, spread) : p[rng_int(i + 1)];
+        double q[15];
+        memcpy(q, p, sizeof q);
+        memset(q + 4, 0, 2 * sizeof *q); /* orient2d: c = 0 */
+        check_orient2d(q);
+        memset(q + 6, 0, 2 * sizeof *q); /* incircle: d = 0 */
+        check_incircle(q);
+        memcpy(q, p, sizeof q);
+        memset(q + 9, 0, 3 * sizeof *q); /* orient3d: d = 0 */
+        check_orient3d(q);
+        memset(q + 12, 0, 3 * sizeof *q); /* insphere: e = 0 */
+        check_insphere(q);
+        memcpy(q, p, sizeof q);
+        memset(q + 6, 0, 3 * sizeof *q); /* in_diametral: q = 0 */
+        check_diametral(3, q);
+    }
+    assert_int_equal(mismatches, 0);
+}
+
+/* Thin boxes in a random orientation, as normal offsetting makes them: the corners are
+ * rounded, so nearly cospherical, coplanar, right-angled. */
+static void test_rotated_boxes(void **state)
+{
+    (void)state;
+    mismatches = 0;
+    for (int rep = 0; rep < 20000; rep++) {
+        double axis[3][3], size[3], origin[3], corner[8][3];
+        double len = magnitudes[rng_int(6)];
+        for (int j = 0; j < 3; j++) {
+            origin[j] = len * rng_range(-1, 1) * (rep % 2 ? 1e3 : 1);
+            size[j] = len * (j == 2 ? pow(10.0, -rng_range(4, 8)) : rng_range(0.5, 1));
+        }
+        random_unit_vector(3, axis[0]);
+        random_unit_vector(3, axis[1]);
+        double dot = 0, n = 0;
+        for (int j = 0; j < 3; j++)
+            dot += axis[0][j] * axis[1][j];
+        for (int j = 0; j < 3; j++) {
+            axis[1][j] -= dot * axis[0][j];
+            n += axis[1][j] * axis[1][j];
+        }
+        n = sqrt(n) + 1e-300;
+        for (int j = 0; j < 3; j++)
+            axis[1][j] /= n;
+        for (int j = 0; j < 3; j++)
+            axis[2][j] = axis[0][(j + 1) % 3] * axis[1][(j + 2) % 3] -
+                         axis[0][(j + 2) % 3] * axis[1][(j + 1) % 3];
+        for (int k = 0; k < 8; k++)
+            for (int j = 0; j < 3; j++) {
+                corner[k][j] = origin[j];
+                for (int i = 0; i < 3; i++)
+                    if ((k >> i) & 1)
+                        corner[k][j] += size[i] * axis[i][j];
+            }
+        static const int sel[5][5] = {{0, 1, 2, 4, 7}, {0, 1, 3, 2, 5}, {0, 7, 1, 3, 6},
+                                      {0, 1, 3, 2, 4}, {1, 2, 4, 7, 0}};
+        double p[15];
+        const int *c = sel[rng_int(5)];
+        for (int k = 0; k < 5; k++)
+            memcpy(p + 3 * k, corner[c[k]], sizeof corner[0]);
+        check_insphere(p);
+        check_orient3d(p);
+        check_equatorial(p);
+        check_diametral(3, p);
+        /* their xy projections: parallelograms, thin and nearly degenerate */
+        double r[8] = {corner[0][0], corner[0][1], corner[1][0], corner[1][1],
+                       corner[3][0], corner[3][1], corner[2][0], corner[2][1]};
+        check_incircle(r);
+        check_orient2d(r);
+        double dq[6] = {r[0], r[1], r[4], r[5], r[2], r[3]};
+        check_diametral(2, dq);
+    }
+    assert_int_equal(mismatches, 0);
+}
+
 int main(void)
 {
     oracle_init();
@@ -901,6 +986,8 @@ int main(void)
         cmocka_unit_test(test_integer_spheres),
         cmocka_unit_test(test_lines),
         cmocka_unit_test(test_extremes),
+        cmocka_unit_test(test_exact_differences),
+        cmocka_unit_test(test_rotated_boxes),
         cmocka_unit_test(test_random_orient2d),
         cmocka_unit_test(test_random_incircle),
         cmocka_unit_test(test_random_orient3d),
