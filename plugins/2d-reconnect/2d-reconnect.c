@@ -9,12 +9,15 @@
 
 #include "reconnect2d_grow.h"
 
-enum { P_ISOTROPY, P_RECOVER, P_SLIDE };
+enum { P_ISOTROPY, P_PROXIMITY, P_RECOVER, P_SLIDE };
 
 static const nof_param_decl params[] = {
     [P_ISOTROPY] = {"isotropy", NOF_PT_REAL, "", .def = 1.5, .min = 0.01, .max = 1e6,
                     .doc = "a front edge stops once the layer thickness reaches this multiple "
                            "of its length (the layer has become isotropic)"},
+    [P_PROXIMITY] = {"proximity", NOF_PT_REAL, "", .def = 0.5, .min = 0, .max = 10,
+                     .doc = "a point closer than this fraction of its layer thickness to a vertex "
+                            "or locked edge around it (its cavity) is rejected (0: off)"},
     [P_RECOVER] = {"recover", NOF_PT_BOOL, "", .def = 1,
                    .doc = "recover a new front edge by swapping when the reconnection did not "
                           "make it (else the front stops there)"},
@@ -26,6 +29,7 @@ static int reconnect_run(const nof_host *h, nof_stage *st, nof_mesh *m)
 {
     reconnect2d_options opt;
     opt.isotropy = h->param_real(st, P_ISOTROPY);
+    opt.proximity = h->param_real(st, P_PROXIMITY);
     opt.recover = h->param_bool(st, P_RECOVER);
     opt.slide = h->param_bool(st, P_SLIDE);
     reconnect2d_figures f;
@@ -33,19 +37,21 @@ static int reconnect_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     int rc = reconnect2d_grow(h, st, m, &opt, &f);
     if (rc)
         return rc;
-    int32_t rejected = f.rej_region + f.rej_diametral + f.rej_delaunay + f.rej_duplicate;
+    int32_t rejected =
+        f.rej_region + f.rej_diametral + f.rej_delaunay + f.rej_duplicate + f.rej_proximity;
     h->log(st, NOF_LOG_INFO,
            "2d-reconnect: %d layers, %d points inserted, %d rejected (%d region, %d diametral, "
-           "%d Delaunay, %d on a vertex or edge); front edges: %d locked, %d recovered by "
+           "%d Delaunay, %d proximity, %d on a vertex or edge); front edges: %d locked, %d recovered by "
            "swapping, %d lost (%.3f s)",
            (int)f.max_layer, (int)f.inserted, (int)rejected, (int)f.rej_region,
-           (int)f.rej_diametral, (int)f.rej_delaunay, (int)f.rej_duplicate, (int)f.locked_auto,
+           (int)f.rej_diametral, (int)f.rej_delaunay, (int)f.rej_proximity, (int)f.rej_duplicate, (int)f.locked_auto,
            (int)f.locked_swapped, (int)f.lost, h->wtime() - t0);
     h->report(st, "points_inserted", f.inserted);
     h->report(st, "points_rejected", rejected);
     h->report(st, "rejected_region", f.rej_region);
     h->report(st, "rejected_diametral", f.rej_diametral);
     h->report(st, "rejected_delaunay", f.rej_delaunay);
+    h->report(st, "rejected_proximity", f.rej_proximity);
     h->report(st, "rejected_duplicate", f.rej_duplicate);
     h->report(st, "front_edges_geometry", f.front_edges0);
     h->report(st, "front_edges_locked", f.locked_auto + f.locked_swapped);

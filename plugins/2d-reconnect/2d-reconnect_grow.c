@@ -72,6 +72,7 @@ typedef struct rc_img {
     int32_t count, uf;    /* union-find of collapsed images */
     nof_idx origin;       /* the front node it grows from (its parent) */
     int32_t region;
+    double h;             /* thickness of the layer it tops (for the proximity test) */
     nof_idx wall_a, wall_b; /* the wall edge the point lies exactly on, else NOF_NONE */
     int32_t status;
     nof_idx vertex;
@@ -217,10 +218,19 @@ static nof_idx walk_to(const rg *g, nof_idx P, const double *p)
             double o2 = g->pr->orient2d(xP, vxy(g, v2), p);
             if (o1 > 0 && o2 < 0)
                 break;
-            /* along an edge of the fan: through its vertex or on the edge itself */
-            if ((o1 == 0 && same_ray(g, xP, vxy(g, v1), p)) ||
-                (o2 == 0 && same_ray(g, xP, vxy(g, v2), p)))
+            /* along an edge of the fan: on the edge itself (fine when it is unlocked), or
+             * through its far vertex (not visible) */
+            for (int side = 0; side < 2; side++) {
+                nof_idx v = side ? v2 : v1;
+                if ((side ? o2 : o1) != 0 || !same_ray(g, xP, vxy(g, v), p))
+                    continue;
+                int32_t tag;
+                int sd;
+                nof_idx he = 3 * t + (side ? (i + 1) % 3 : (i + 2) % 3);
+                if (g->pr->in_diametral(2, xP, vxy(g, v), p) > 0 && !locked_side(g, he, &tag, &sd))
+                    return t;
                 return NOF_NONE;
+            }
         }
         /* rotate counter-clockwise around P: across the edge v2 -> P */
         nof_idx n = k->neighbor(g->dt, 3 * t + (i + 1) % 3);
@@ -279,7 +289,8 @@ static nof_idx walk_to(const rg *g, nof_idx P, const double *p)
 
 /* ---------------------------------------------------------------- images */
 
-static int new_img(rg *g, const double *x, nof_idx origin, int32_t region, int32_t *out)
+static int new_img(rg *g, const double *x, nof_idx origin, int32_t region, double h,
+                   int32_t *out)
 {
     if (RESERVE(g->img, g->nimgcap, g->nimg + 1))
         return NOF_ENOMEM;
@@ -290,6 +301,7 @@ static int new_img(rg *g, const double *x, nof_idx origin, int32_t region, int32
     im->uf = g->nimg;
     im->origin = origin;
     im->region = region;
+    im->h = h;
     im->wall_a = im->wall_b = NOF_NONE;
     im->status = IMG_PENDING;
     im->vertex = NOF_NONE;
@@ -388,7 +400,7 @@ static int chain_end_image(rg *g, int32_t ei, int at_start, int32_t *out)
     nof_idx W = g->opt->slide ? wall_at(g, e, at_start) : NOF_NONE;
     double x[2];
     if (W != NOF_NONE && wall_point(g, p, W, n, g->eh[ei], x)) {
-        if (new_img(g, x, p, e->region, out))
+        if (new_img(g, x, p, e->region, g->eh[ei], out))
             return NOF_ENOMEM;
         g->img[*out].wall_a = p;
         g->img[*out].wall_b = W;
@@ -398,10 +410,28 @@ static int chain_end_image(rg *g, int32_t ei, int at_start, int32_t *out)
         noffset2d_node_images(g->pr, NULL, vxy(g, e->a), vxy(g, e->b), 0, g->eh[ei], 0, img);
     else
         noffset2d_node_images(g->pr, vxy(g, e->a), vxy(g, e->b), NULL, g->eh[ei], 0, 0, img);
-    return new_img(g, img[0], p, e->region, out);
+    return new_img(g, img[0], p, e->region, g->eh[ei], out);
 }
 
 /* ---------------------------------------------------------------- insertion */
+
+/* Counts a rejected point (and says where at debug level); returns 0 for the caller. */
+static int reject(rg *g, int32_t *counter, const char *why, const rc_img *im)
+{
+    (*counter)++;
+    g->h->log(g->st, NOF_LOG_DEBUG, "2d-reconnect: point (%.9g, %.9g) from %d rejected: %s",
+              im->x[0], im->x[1], (int)im->origin, why);
+    return 0;
+}
+
+static double point_segment_distance(const double *q, const double *a, const double *b)
+{
+    double d[2] = {b[0] - a[0], b[1] - a[1]}, w[2] = {q[0] - a[0], q[1] - a[1]};
+    double l2 = d[0] * d[0] + d[1] * d[1];
+    double t = l2 > 0 ? (w[0] * d[0] + w[1] * d[1]) / l2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    return hypot(w[0] - t * d[0], w[1] - t * d[1]);
+}
 
 /* The verdict on image root k, decided on its cavity; inserts it when accepted. */
 static int insert_image(rg *g, int32_t k, int32_t layer)
@@ -414,23 +444,30 @@ static int insert_image(rg *g, int32_t k, int32_t layer)
     im->status = IMG_REJECTED;
     nof_idx t = walk_to(g, im->origin, p);
     if (t == NOF_NONE || kk->tri_label(g->dt, t) != im->region) {
-        g->fig->rej_region++;
-        return 0;
+        return reject(g, &g->fig->rej_region, "not visible in its region", im);
     }
     int rc = kk->cavity(g->dt, p, t, &g->cav);
     if (rc)
         return g->h->fail(g->st, rc, "2d-reconnect: %s", kk->error(g->dt));
     const nof_dt2_cavity *cv = &g->cav;
-    if (cv->where == NOF_DT2_ON_VERTEX || cv->where == NOF_DT2_OUTSIDE) {
-        g->fig->rej_duplicate++;
-        return 0;
-    }
+    if (cv->where == NOF_DT2_ON_VERTEX || cv->where == NOF_DT2_OUTSIDE)
+        return reject(g, &g->fig->rej_duplicate, "on a vertex", im);
     if (cv->split_a != NOF_NONE &&
         !(on_wall(g, k) && ((cv->split_a == im->wall_a && cv->split_b == im->wall_b) ||
-                            (cv->split_a == im->wall_b && cv->split_b == im->wall_a)))) {
-        g->fig->rej_duplicate++;
-        return 0;
-    }
+                            (cv->split_a == im->wall_b && cv->split_b == im->wall_a))))
+        return reject(g, &g->fig->rej_duplicate, "on a locked edge", im);
+    /* proximity (a quality criterion, floating point): a vertex of the cavity or a locked
+     * edge on its rim closer than proximity * thickness would leave a sliver */
+    double delta = g->opt->proximity * im->h;
+    for (nof_idx i = 0; i < cv->ntri && delta > 0; i++)
+        for (int j = 0; j < 3; j++) {
+            nof_idx v = kk->tri_vertex(g->dt, cv->tri[i], j);
+            if (v < 0)
+                continue;
+            const double *xv = vxy(g, v);
+            if (hypot(xv[0] - p[0], xv[1] - p[1]) < delta)
+                return reject(g, &g->fig->rej_proximity, "close to a vertex", im);
+        }
     for (nof_idx i = 0; i < cv->nedge; i++) {
         nof_idx he = cv->edge[i];
         nof_idx a = he_from(g, he), b = he_to(g, he);
@@ -439,6 +476,8 @@ static int insert_image(rg *g, int32_t k, int32_t layer)
         if (a < 0 || b < 0 || !locked_side(g, he, &tag, &side))
             continue;
         const double *xa = vxy(g, a), *xb = vxy(g, b);
+        if (delta > 0 && point_segment_distance(p, xa, xb) < delta)
+            return reject(g, &g->fig->rej_proximity, "close to a locked edge", im);
         int front = tag < 0 || (tag < g->nb0 && g->grows[2 * tag + side]);
         if (front) {
             /* after the insertion the rim edge a->b has the triangle (a, b, p) on this
@@ -447,13 +486,10 @@ static int insert_image(rg *g, int32_t k, int32_t layer)
             if (n < 0 || kk->is_infinite(g->dt, n / 3))
                 continue;
             nof_idx c = kk->tri_vertex(g->dt, n / 3, (int)(n % 3));
-            if (c >= 0 && g->pr->incircle(xa, xb, p, vxy(g, c)) > 0) {
-                g->fig->rej_delaunay++;
-                return 0;
-            }
+            if (c >= 0 && g->pr->incircle(xa, xb, p, vxy(g, c)) > 0)
+                return reject(g, &g->fig->rej_delaunay, "a locked front edge would not be Delaunay", im);
         } else if (g->pr->in_diametral(2, xa, xb, p) > 0) {
-            g->fig->rej_diametral++;
-            return 0;
+            return reject(g, &g->fig->rej_diametral, "in the diametral circle of a boundary edge", im);
         }
     }
     nof_dt2_insert_info info;
@@ -730,10 +766,11 @@ static int top_chain(rg *g, int32_t A, int32_t B, double maxedge, int32_t *top, 
     double pa[2] = {a[0], a[1]}, pb[2] = {b[0], b[1]};
     nof_idx oa = g->img[A].origin, ob = g->img[B].origin;
     int32_t region = g->img[A].region;
+    double h = 0.5 * (g->img[A].h + g->img[B].h);
     for (int i = 1; i < pieces; i++) {
         double t = (double)i / pieces;
         double x[2] = {pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1])};
-        if (new_img(g, x, t < 0.5 ? oa : ob, region, &top[i]))
+        if (new_img(g, x, t < 0.5 ? oa : ob, region, h, &top[i]))
             return -1;
     }
     if (pieces > 1)
@@ -784,16 +821,16 @@ static int grow_layer(rg *g, int32_t *grown)
             int n = noffset2d_node_images(g->pr, vxy(g, fe->a), vxy(g, e->a), vxy(g, e->b),
                                           g->eh[f], g->eh[ei], first, img);
             int32_t k0, kn, kmid;
-            if (new_img(g, img[0], e->a, e->region, &k0))
+            if (new_img(g, img[0], e->a, e->region, 0.5 * (g->eh[f] + g->eh[ei]), &k0))
                 return NOF_ENOMEM;
             g->ib[f] = g->ia[ei] = k0;
             if (n >= 2) {
-                if (new_img(g, img[n - 1], e->a, e->region, &kn))
+                if (new_img(g, img[n - 1], e->a, e->region, g->eh[ei], &kn))
                     return NOF_ENOMEM;
                 g->ia[ei] = kn;
                 g->corner[ei] = CORNER_PLAIN;
                 if (n == 3) {
-                    if (new_img(g, img[1], e->a, e->region, &kmid))
+                    if (new_img(g, img[1], e->a, e->region, 0.5 * (g->eh[f] + g->eh[ei]), &kmid))
                         return NOF_ENOMEM;
                     g->corner[ei] = kmid;
                 }

@@ -8,6 +8,8 @@
 
 typedef struct reconnect2d_options {
     double isotropy; /* a front edge stops when thickness >= isotropy * edge length */
+    double proximity;/* reject a point closer than this fraction of its layer thickness
+                      * to a vertex of its cavity or a locked edge on the cavity's rim */
     int recover;     /* recover a new front edge by swapping when it is not an edge */
     int slide;       /* chain ends next to a wall move along the wall */
 } reconnect2d_options;
@@ -19,6 +21,7 @@ typedef struct reconnect2d_figures {
     int32_t rej_diametral;     /* rejected: in the diametral circle of a boundary edge */
     int32_t rej_delaunay;      /* rejected: a locked front edge would become non-Delaunay */
     int32_t rej_duplicate;     /* rejected: on an existing vertex or locked edge */
+    int32_t rej_proximity;     /* rejected: too close to a vertex or locked edge (sliver) */
     int32_t locked_auto;       /* new front edges that were edges at once */
     int32_t locked_swapped;    /* new front edges recovered by swapping */
     int32_t lost;              /* both ends inserted, but the edge could not be recovered */
