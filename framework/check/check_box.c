@@ -354,7 +354,8 @@ static int box3(chk_ctx *c)
                 }
                 loc[n++] = *p;
             }
-        qsort(loc, (size_t)n, sizeof *loc, cmp_part);
+        if (n > 1)
+            qsort(loc, (size_t)n, sizeof *loc, cmp_part);
         for (int64_t i = 0; i < n;) {
             int64_t j = i;
             double w = 0.0, mag = 0.0;

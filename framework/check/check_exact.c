@@ -1,8 +1,8 @@
 /* Exact sums of products of doubles: a fixed-point superaccumulator.
  *
- * Every double is m 2^e with an integer |m| < 2^53 and -1126 <= e <= 971, so it is an
- * integer multiple of 2^-1126 that fits, with carries, into 80 signed 32-bit digits
- * starting at 2^-1152.  A product of two or three doubles is split into two or four
+ * Every finite double is m 2^e with an integer 0 <= m < 2^53 and -1074 <= e <= 971, so
+ * it is an integer multiple of 2^-1074 that fits, with carries, into 80 signed 32-bit
+ * digits starting at 2^-1152.  A product of two or three doubles is split into two or four
  * doubles without rounding (fma), so sums of areas and volumes are exact unless a
  * product underflows. */
 #include <math.h>
@@ -29,13 +29,21 @@ void chk_acc_add(chk_acc *a, double x)
 {
     if (x == 0.0)
         return;
-    int ex;
-    double f = frexp(x, &ex);
-    int64_t m = (int64_t)ldexp(f, 53); /* x = m 2^(ex - 53) exactly */
-    int o = ex - 53 - CHK_ACC_BASE;    /* >= 26 for every double */
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    int neg = (int)(bits >> 63);
+    int be = (int)((bits >> 52) & 0x7ff);
+    uint64_t m = bits & (((uint64_t)1 << 52) - 1);
+    int ex; /* x = +-m 2^ex exactly */
+    if (be == 0) {
+        ex = -1074; /* subnormal */
+    } else {
+        m |= (uint64_t)1 << 52;
+        ex = be - 1075;
+    }
+    int o = ex - CHK_ACC_BASE; /* >= 78 for every finite double */
     int k = o >> 5, s = o & 31;
-    int neg = m < 0;
-    unsigned __int128 v = (unsigned __int128)(uint64_t)(neg ? -m : m) << s;
+    unsigned __int128 v = (unsigned __int128)m << s;
     int64_t d0 = (int64_t)(uint64_t)(v & 0xffffffffu);
     int64_t d1 = (int64_t)(uint64_t)((v >> 32) & 0xffffffffu);
     int64_t d2 = (int64_t)(uint64_t)((v >> 64) & 0xffffffffu);

@@ -115,91 +115,216 @@ static int edges_touch(const chk_ctx *c, nof_idx a, nof_idx b, nof_idx p, nof_id
            ((o3 >= 0 && o4 <= 0) || (o3 <= 0 && o4 >= 0));
 }
 
-static int count_crossings(chk_ctx *c, const nof_idx *he, int64_t nh)
+typedef int (*touch_fn)(const chk_ctx *c, const nof_idx *x, const nof_idx *y);
+
+/* Counts the pairs of hull items (per = 2: edges, 3: triangles) that touch(), testing the
+ * pairs that share a cell of a uniform grid over their bounding boxes, each pair once (in
+ * the first cell both occupy). */
+static int count_touching(chk_ctx *c, const nof_idx *it, int per, int64_t nh, touch_fn touch,
+                          int64_t *count)
 {
+    int d = c->dim;
     if (nh < 2)
         return 0;
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, len = 0.0;
-    for (int64_t e = 0; e < nh; e++) {
-        const double *a = chk_point(c, he[2 * e]), *b = chk_point(c, he[2 * e + 1]);
-        for (int k = 0; k < 2; k++) {
-            lo[k] = fmin(lo[k], fmin(a[k], b[k]));
-            hi[k] = fmax(hi[k], fmax(a[k], b[k]));
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    double len = 0.0;
+    for (int64_t e = 0; e < nh; e++)
+        for (int q = 0; q < per; q++) {
+            const double *a = chk_point(c, it[per * e + q]);
+            const double *b = chk_point(c, it[per * e + (q + 1) % per]);
+            double l2 = 0.0;
+            for (int k = 0; k < d; k++) {
+                lo[k] = fmin(lo[k], a[k]);
+                hi[k] = fmax(hi[k], a[k]);
+                l2 += (b[k] - a[k]) * (b[k] - a[k]);
+            }
+            len += sqrt(l2);
         }
-        len += hypot(b[0] - a[0], b[1] - a[1]);
-    }
-    double cell = 2.0 * len / (double)nh;
-    double ext = fmax(hi[0] - lo[0], hi[1] - lo[1]);
+    double cell = 2.0 * len / (double)(nh * per), ext = 0.0;
+    for (int k = 0; k < d; k++)
+        ext = fmax(ext, hi[k] - lo[k]);
     if (!(cell > 0.0))
         cell = ext > 0.0 ? ext : 1.0;
-    /* at most about 4 cells per edge: a few long edges must not make a huge grid */
-    double cells = ((hi[0] - lo[0]) / cell + 1.0) * ((hi[1] - lo[1]) / cell + 1.0);
-    double cap = fmax(4.0 * (double)nh, 1024.0);
+    /* at most about 4 cells per item: a few long items must not make a huge grid */
+    double cells = 1.0, cap = fmax(4.0 * (double)nh, 1024.0);
+    for (int k = 0; k < d; k++)
+        cells *= (hi[k] - lo[k]) / cell + 1.0;
     if (cells > cap)
-        cell *= sqrt(cells / cap);
-    int64_t n[2];
-    for (int k = 0; k < 2; k++) {
-        double nk = floor((hi[k] - lo[k]) / cell) + 1.0;
-        n[k] = (int64_t)fmin(nk, 4096.0);
-    }
-    cell = fmax(cell, fmax((hi[0] - lo[0]) / (double)n[0], (hi[1] - lo[1]) / (double)n[1]));
-    int64_t ncell = n[0] * n[1];
-    int64_t (*rng)[4] = malloc((size_t)nh * sizeof *rng);
+        cell *= pow(cells / cap, 1.0 / d);
+    int64_t n[3] = {1, 1, 1};
+    for (int k = 0; k < d; k++)
+        n[k] = (int64_t)fmin(floor((hi[k] - lo[k]) / cell) + 1.0, 4096.0);
+    for (int k = 0; k < d; k++)
+        cell = fmax(cell, (hi[k] - lo[k]) / (double)n[k]);
+    int64_t ncell = n[0] * n[1] * n[2];
+    int64_t (*rng)[6] = malloc((size_t)nh * sizeof *rng);
     int64_t *start = calloc((size_t)ncell + 1, sizeof *start);
+    int64_t *fill = NULL, *items = NULL;
+    int rc = 0;
     if (!rng || !start) {
-        free(rng);
-        free(start);
-        return NOMEM(c);
+        rc = NOMEM(c);
+        goto out;
     }
     int64_t total = 0;
     for (int64_t e = 0; e < nh; e++) {
-        const double *a = chk_point(c, he[2 * e]), *b = chk_point(c, he[2 * e + 1]);
-        for (int k = 0; k < 2; k++) {
-            int64_t i0 = (int64_t)floor((fmin(a[k], b[k]) - lo[k]) / cell);
-            int64_t i1 = (int64_t)floor((fmax(a[k], b[k]) - lo[k]) / cell);
+        for (int k = 0; k < 3; k++) {
+            rng[e][2 * k] = rng[e][2 * k + 1] = 0;
+            if (k >= d)
+                continue;
+            double mn = INFINITY, mx = -INFINITY;
+            for (int q = 0; q < per; q++) {
+                mn = fmin(mn, chk_point(c, it[per * e + q])[k]);
+                mx = fmax(mx, chk_point(c, it[per * e + q])[k]);
+            }
+            int64_t i0 = (int64_t)floor((mn - lo[k]) / cell), i1 = (int64_t)floor((mx - lo[k]) / cell);
             rng[e][2 * k] = i0 < 0 ? 0 : (i0 >= n[k] ? n[k] - 1 : i0);
             rng[e][2 * k + 1] = i1 < 0 ? 0 : (i1 >= n[k] ? n[k] - 1 : i1);
         }
-        for (int64_t y = rng[e][2]; y <= rng[e][3]; y++)
-            for (int64_t x = rng[e][0]; x <= rng[e][1]; x++)
-                start[y * n[0] + x + 1]++;
-        total += (rng[e][1] - rng[e][0] + 1) * (rng[e][3] - rng[e][2] + 1);
+        int64_t span = 1;
+        for (int k = 0; k < 3; k++)
+            span *= rng[e][2 * k + 1] - rng[e][2 * k] + 1;
+        total += span;
+        for (int64_t z = rng[e][4]; z <= rng[e][5]; z++)
+            for (int64_t y = rng[e][2]; y <= rng[e][3]; y++)
+                for (int64_t x = rng[e][0]; x <= rng[e][1]; x++)
+                    start[(z * n[1] + y) * n[0] + x + 1]++;
     }
     for (int64_t k = 0; k < ncell; k++)
         start[k + 1] += start[k];
-    int64_t *fill = malloc(((size_t)ncell + 1) * sizeof *fill);
-    int64_t *items = malloc(((size_t)total + 1) * sizeof *items);
+    fill = malloc(((size_t)ncell + 1) * sizeof *fill);
+    items = malloc(((size_t)total + 1) * sizeof *items);
     if (!fill || !items) {
-        free(rng);
-        free(start);
-        free(fill);
-        free(items);
-        return NOMEM(c);
+        rc = NOMEM(c);
+        goto out;
     }
     memcpy(fill, start, ((size_t)ncell + 1) * sizeof *fill);
     for (int64_t e = 0; e < nh; e++)
-        for (int64_t y = rng[e][2]; y <= rng[e][3]; y++)
-            for (int64_t x = rng[e][0]; x <= rng[e][1]; x++)
-                items[fill[y * n[0] + x]++] = e;
-    for (int64_t y = 0; y < n[1]; y++)
-        for (int64_t x = 0; x < n[0]; x++) {
-            int64_t cc = y * n[0] + x;
-            for (int64_t i = start[cc]; i < start[cc + 1]; i++)
-                for (int64_t j = i + 1; j < start[cc + 1]; j++) {
-                    int64_t e = items[i], g = items[j];
-                    /* test each pair once: in the first cell both occupy */
-                    int64_t fx = rng[e][0] > rng[g][0] ? rng[e][0] : rng[g][0];
-                    int64_t fy = rng[e][2] > rng[g][2] ? rng[e][2] : rng[g][2];
-                    if (fx != x || fy != y)
-                        continue;
-                    if (edges_touch(c, he[2 * e], he[2 * e + 1], he[2 * g], he[2 * g + 1]))
-                        c->r->boundary_crossings++;
-                }
-        }
+        for (int64_t z = rng[e][4]; z <= rng[e][5]; z++)
+            for (int64_t y = rng[e][2]; y <= rng[e][3]; y++)
+                for (int64_t x = rng[e][0]; x <= rng[e][1]; x++)
+                    items[fill[(z * n[1] + y) * n[0] + x]++] = e;
+    for (int64_t z = 0; z < n[2]; z++)
+        for (int64_t y = 0; y < n[1]; y++)
+            for (int64_t x = 0; x < n[0]; x++) {
+                int64_t cc = (z * n[1] + y) * n[0] + x;
+                for (int64_t i = start[cc]; i < start[cc + 1]; i++)
+                    for (int64_t j = i + 1; j < start[cc + 1]; j++) {
+                        int64_t e = items[i], g = items[j];
+                        int64_t first[3];
+                        for (int k = 0; k < 3; k++)
+                            first[k] = rng[e][2 * k] > rng[g][2 * k] ? rng[e][2 * k] : rng[g][2 * k];
+                        if (first[0] != x || first[1] != y || first[2] != z)
+                            continue;
+                        if (touch(c, it + per * e, it + per * g))
+                            (*count)++;
+                    }
+            }
+out:
     free(rng);
     free(start);
     free(fill);
     free(items);
+    return rc;
+}
+
+static int hull_edges_touch(const chk_ctx *c, const nof_idx *x, const nof_idx *y)
+{
+    return edges_touch(c, x[0], x[1], y[0], y[1]);
+}
+
+/* ---- 3D hull: faces that intersect --------------------------------------------------- */
+
+/* Orientation of x y z inside the plane of a triangle, seen from the point w off it. */
+static double in_plane_orient(const double *x, const double *y, const double *z, const double *w)
+{
+    return nof_orient3d(x, y, z, w);
+}
+
+/* Exact: does the segment pq, lying in the plane of triangle abc, meet the closed
+ * triangle?  w is a point off that plane. */
+static int coplanar_segment_meets(const double *p, const double *q, const double *a,
+                                  const double *b, const double *cc, const double *w)
+{
+    const double *T[3] = {a, b, cc};
+    double st = in_plane_orient(a, b, cc, w);
+    for (int e = 0; e < 2; e++) { /* an end point inside the closed triangle */
+        const double *x = e ? q : p;
+        int in = 1;
+        for (int k = 0; k < 3 && in; k++) {
+            double o = in_plane_orient(T[k], T[(k + 1) % 3], x, w);
+            in = o == 0 || (o > 0) == (st > 0);
+        }
+        if (in)
+            return 1;
+    }
+    for (int k = 0; k < 3; k++) { /* pq crosses an edge (closed) */
+        const double *u = T[k], *v = T[(k + 1) % 3];
+        double o1 = in_plane_orient(u, v, p, w), o2 = in_plane_orient(u, v, q, w);
+        double o3 = in_plane_orient(p, q, u, w), o4 = in_plane_orient(p, q, v, w);
+        if (((o1 >= 0 && o2 <= 0) || (o1 <= 0 && o2 >= 0)) &&
+            ((o3 >= 0 && o4 <= 0) || (o3 <= 0 && o4 >= 0)) &&
+            !(o1 == 0 && o2 == 0 && o3 == 0 && o4 == 0))
+            return 1;
+        if (o1 == 0 && o2 == 0) { /* collinear: overlap of the projections */
+            int ax = 0;
+            double best = -1.0;
+            for (int k2 = 0; k2 < 3; k2++)
+                if (fabs(v[k2] - u[k2]) > best) {
+                    best = fabs(v[k2] - u[k2]);
+                    ax = k2;
+                }
+            if (fmin(p[ax], q[ax]) <= fmax(u[ax], v[ax]) &&
+                fmin(u[ax], v[ax]) <= fmax(p[ax], q[ax]))
+                return 1;
+        }
+    }
+    return 0;
+}
+
+/* Exact: does the closed segment pq meet the closed triangle abc? */
+static int segment_meets_triangle(const double *p, const double *q, const double *a,
+                                  const double *b, const double *cc)
+{
+    double s1 = nof_orient3d(a, b, cc, p), s2 = nof_orient3d(a, b, cc, q);
+    if ((s1 > 0 && s2 > 0) || (s1 < 0 && s2 < 0))
+        return 0;
+    if (s1 == 0 && s2 == 0) {
+        double u[3], v[3], w[3];
+        for (int k = 0; k < 3; k++) {
+            u[k] = b[k] - a[k];
+            v[k] = cc[k] - a[k];
+        }
+        double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                       u[0] * v[1] - u[1] * v[0]};
+        for (int k = 0; k < 3; k++)
+            w[k] = a[k] + n[k];
+        if (nof_orient3d(a, b, cc, w) == 0)
+            return 0; /* degenerate triangle: reported as a degenerate element already */
+        return coplanar_segment_meets(p, q, a, b, cc, w);
+    }
+    double t1 = nof_orient3d(p, q, a, b), t2 = nof_orient3d(p, q, b, cc),
+           t3 = nof_orient3d(p, q, cc, a);
+    return (t1 >= 0 && t2 >= 0 && t3 >= 0) || (t1 <= 0 && t2 <= 0 && t3 <= 0);
+}
+
+/* Hull triangles without a common vertex must be disjoint (closed sets): two triangles
+ * meet iff an edge of one meets the other.  Triangles that share a vertex or an edge are
+ * left to the local checks (balanced hull edges, folds). */
+static int hull_faces_touch(const chk_ctx *c, const nof_idx *x, const nof_idx *y)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (x[i] == y[j])
+                return 0;
+    const double *X[3], *Y[3];
+    for (int k = 0; k < 3; k++) {
+        X[k] = chk_point(c, x[k]);
+        Y[k] = chk_point(c, y[k]);
+    }
+    for (int k = 0; k < 3; k++)
+        if (segment_meets_triangle(X[k], X[(k + 1) % 3], Y[0], Y[1], Y[2]) ||
+            segment_meets_triangle(Y[k], Y[(k + 1) % 3], X[0], X[1], X[2]))
+            return 1;
     return 0;
 }
 
@@ -290,7 +415,7 @@ static int check_hull2(chk_ctx *c, chk_acc *hull_sum)
             h.out_e[fill[h.he[2 * e]]++] = e;
         free(fill);
     }
-    if ((rc = count_crossings(c, h.he, h.nh)))
+    if ((rc = count_touching(c, h.he, 2, h.nh, hull_edges_touch, &r->boundary_crossings)))
         goto out;
 
     /* chain the edges into closed loops */
@@ -468,6 +593,8 @@ static int check_hull3(chk_ctx *c, chk_acc *hull_sum)
             d->face = f;
         }
     }
+    if ((rc = count_touching(c, hf, 3, nh, hull_faces_touch, &r->boundary_crossings)))
+        goto out;
     qsort(de, (size_t)nh * 3, sizeof *de, cmp_dedge);
     for (int64_t i = 0; i < 3 * nh;) {
         int64_t j = i, fw = 0, bw = 0;

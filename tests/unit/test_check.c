@@ -770,6 +770,28 @@ static void test_3d_overlap_nested(void **state)
     run(m, NULL, &r);
     assert_int_equal(r.boundary_loops, 2);
     assert_int_equal(r.misnested_loops, 1);
+    assert_int_equal(r.boundary_crossings, 0);
+    assert_int_equal(r.valid, 0);
+    nof_check_report_free(&r);
+    nof_mesh_free(m);
+    /* a thin tetrahedron pierces a flat one: no vertex of either is inside the other, so
+     * only the hull intersection test sees it */
+    double y[] = {0, 0, 0, 4, 0, 0, 0, 4, 0, 0, 0, 1,
+                  1, 1, -1, 2, 1, -1, 1, 2, -1, 1.2, 1.2, 3};
+    m = make_mesh(3, y, 8, e, 2, NULL);
+    for (nof_idx t = 0; t < 2; t++) {
+        nof_idx *v = m->elem + 4 * t;
+        if (nof_orient3d(m->xyz + 3 * v[0], m->xyz + 3 * v[1], m->xyz + 3 * v[2],
+                         m->xyz + 3 * v[3]) < 0) {
+            nof_idx s = v[2];
+            v[2] = v[3];
+            v[3] = s;
+        }
+    }
+    run(m, NULL, &r);
+    assert_int_equal(r.misnested_loops, 0);
+    assert_int_equal(r.measure_exact, 1);
+    assert_true(r.boundary_crossings > 0);
     assert_int_equal(r.valid, 0);
     nof_check_report_free(&r);
     nof_mesh_free(m);
@@ -919,6 +941,18 @@ static void test_exact_accumulator(void **state)
     chk_acc_add(&a, -3.0 * ldexp(1.0, -52));
     chk_acc_add(&a, -3.0 * ldexp(1.0, -104));
     assert_true(chk_acc_value(&a) == ldexp(1.0, -156));
+    /* subnormals and the largest doubles are exact too */
+    chk_acc b;
+    chk_acc_init(&b);
+    double tiny = ldexp(1.0, -1074), big = 1.7976931348623157e308;
+    for (int i = 0; i < 3; i++)
+        chk_acc_add(&b, tiny);
+    chk_acc_add(&b, big);
+    chk_acc_add(&b, -big);
+    assert_true(chk_acc_value(&b) == 3 * tiny);
+    chk_acc_add(&b, -4 * tiny);
+    assert_int_equal(chk_acc_sign(&b), -1);
+    assert_true(chk_acc_value(&b) == -tiny);
     for (int i = 0; i < 1000; i++)
         chk_acc_add(&a, -0.1);
     for (int i = 0; i < 1000; i++)
