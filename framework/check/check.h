@@ -109,7 +109,9 @@ typedef struct nof_check_report {
     /* validity */
     int64_t inverted, degenerate, bad_cells, duplicate_points;
     int64_t nonmanifold_facets, folded_facets;
-    int64_t boundary_crossings;  /* 2D: hull edges that touch other than at an end point */
+    int64_t boundary_crossings;  /* 2D: hull edge pairs that touch other than at a shared
+                                  * end point; 3D: hull face pairs without a common vertex
+                                  * that meet */
     int64_t boundary_open_edges; /* 3D: hull edges not used exactly twice, opposite */
     int64_t boundary_loops;      /* 2D loops / 3D shells of the hull */
     int64_t misnested_loops;     /* loops oriented against their nesting depth */

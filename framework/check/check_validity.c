@@ -9,8 +9,8 @@
  *
  * 2D decides all of it exactly (exact crossing test of hull edges, exact even-odd ray
  * casting from a hull vertex).  3D checks that the hull is closed and consistently
- * oriented and nests the shells exactly, but does not test the hull for
- * self-intersection. */
+ * oriented, that hull faces without a common vertex are disjoint, and nests the shells
+ * exactly; faces that share a vertex are left to the local checks. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
