@@ -84,6 +84,12 @@ int cdt2d_build(const nof_host *h, nof_stage *st, const nof_mesh *m, nof_dt2 **o
     for (nof_idx t = 0; t < nt && rc == 0 && !any_region_info; t++)
         if (!k->is_infinite(dt, t) && k->tri_label(dt, t) == UNSET_LABEL)
             k->flood_label(dt, t, single);
+    nof_idx kept = 0;
+    for (nof_idx t = 0; t < nt && rc == 0; t++)
+        kept += !k->is_infinite(dt, t) && k->tri_label(dt, t) != NOF_NONE;
+    if (rc == 0 && kept == 0)
+        rc = h->fail(st, NOF_EGEOM, "no triangle is left: the segments enclose no area that a "
+                     "region point or a segment side claims");
     if (rc) {
         k->destroy(dt);
         return rc;

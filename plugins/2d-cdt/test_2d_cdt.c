@@ -120,6 +120,17 @@ static void test_errors(void **state)
     assert_true(fabs(cdt_test_area(m, 3) - 3.0) < 1e-12);
     assert_int_equal(m->ne, 8);
     nof_mesh_free(m);
+    /* an open polyline encloses nothing */
+    m = nof_mesh_new(2);
+    double zig[] = {0, 0, 1, 1, 2, 0};
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(nof_mesh_add_point(m, zig + 2 * i, NOF_LAYER_NONE, NOF_NONE, 0, NULL), 0);
+    nof_idx z1[2] = {0, 1}, z2[2] = {1, 2};
+    assert_int_equal(nof_mesh_add_boundary(m, z1, 1, NOF_NONE, NOF_NONE, 0, NULL), 0);
+    assert_int_equal(nof_mesh_add_boundary(m, z2, 1, NOF_NONE, NOF_NONE, 0, NULL), 0);
+    assert_int_equal(cdt_test_run(nof_plugin_entry(), NULL, m, msg, sizeof msg, NULL, NULL), NOF_EGEOM);
+    assert_non_null(strstr(msg, "enclose no area"));
+    nof_mesh_free(m);
     /* 3D refused */
     m = nof_mesh_new(3);
     assert_int_equal(cdt_test_run(nof_plugin_entry(), NULL, m, msg, sizeof msg, NULL, NULL), NOF_EUNSUP);
