@@ -73,6 +73,8 @@ typedef struct nof_check_offender {
 /* Per-region figures. */
 typedef struct nof_check_region {
     int32_t region;
+    char name[64];              /* from the mesh's region table ("" when absent) */
+    char material[64];
     int64_t elements;
     int64_t obtuse;             /* 2D: triangles with an angle > 90 degrees */
     double measure;             /* area / volume of its elements (float sum) */
@@ -87,6 +89,7 @@ typedef struct nof_check_region {
  * boundary marker of explicit boundary entities, otherwise the sorted region pair. */
 typedef struct nof_check_interface {
     int32_t marker;             /* NOF_NONE when keyed by the region pair */
+    char name[64];              /* the marker's name in the mesh's boundary table, or "" */
     int32_t region_a, region_b; /* region_b NOF_NONE at the outer boundary */
     nof_check_stats aniso;
 } nof_check_interface;

@@ -14,6 +14,7 @@
  * positive), in floating point (not exact: see docs/check.md); a sum below -1e-10 of its
  * terms' magnitude counts as negative. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -103,8 +104,17 @@ static int build_regions(chk_ctx *c)
     for (int k = 0; k < n; k++)
         r->regions[k].region = ids[k];
     free(ids);
-    for (int k = 0; k < n; k++)
+    for (int k = 0; k < n; k++) {
         r->regions[k].geometry_measure = NAN;
+        for (int32_t q = 0; q < c->m->nregions; q++)
+            if (c->m->regions[q].id == r->regions[k].region) {
+                const nof_region_info *ri = &c->m->regions[q];
+                snprintf(r->regions[k].name, sizeof r->regions[k].name, "%s",
+                         ri->name ? ri->name : "");
+                snprintf(r->regions[k].material, sizeof r->regions[k].material, "%s",
+                         ri->material ? ri->material : "");
+            }
+    }
     int rc = region_geometry_measures(c);
     if (rc)
         return rc;

@@ -2,6 +2,7 @@
  * angles (3D), the aspect ratio l_max / inradius of Definition 2.7, obtuse triangles per
  * region (exact), and the anisotropy of the elements standing on each interface. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -143,6 +144,10 @@ static int anisotropy(chk_ctx *c)
         }
         g++;
         r->interfaces[g].marker = a[i].marker;
+        for (int32_t q = 0; q < c->m->nboundaries && a[i].marker != NOF_NONE; q++)
+            if (c->m->boundaries[q].marker == a[i].marker && c->m->boundaries[q].name)
+                snprintf(r->interfaces[g].name, sizeof r->interfaces[g].name, "%s",
+                         c->m->boundaries[q].name);
         r->interfaces[g].region_a = a[i].ra;
         r->interfaces[g].region_b = a[i].rb;
         chk_stats(vals, j - i, &r->interfaces[g].aniso);

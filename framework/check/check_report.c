@@ -138,6 +138,10 @@ cJSON *nof_check_report_json(const nof_check_report *r)
         if (!e)
             break;
         add_num(e, "region", g->region);
+        if (g->name[0])
+            cJSON_AddStringToObject(e, "name", g->name);
+        if (g->material[0])
+            cJSON_AddStringToObject(e, "material", g->material);
         add_num(e, "elements", (double)g->elements);
         add_num(e, "measure", g->measure);
         add_num(e, "geometry_measure", g->geometry_measure);
@@ -164,6 +168,8 @@ cJSON *nof_check_report_json(const nof_check_report *r)
             add_num(e, "marker", it->marker);
         else
             cJSON_AddNullToObject(e, "marker");
+        if (it->name[0])
+            cJSON_AddStringToObject(e, "name", it->name);
         add_num(e, "region_a", it->region_a);
         if (it->region_b != NOF_NONE)
             add_num(e, "region_b", it->region_b);
@@ -256,7 +262,10 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
                 r->box_min_coupling);
         for (int32_t i = 0; i < r->nregions; i++) {
             const nof_check_region *g = &r->regions[i];
-            fprintf(f, "\n             region %d: measure %.12g", (int)g->region, g->measure);
+            fprintf(f, "\n             region %d", (int)g->region);
+            if (g->name[0])
+                fprintf(f, " (%s%s%s)", g->name, g->material[0] ? ", " : "", g->material);
+            fprintf(f, ": measure %.12g", g->measure);
             if (isfinite(g->geometry_measure))
                 fprintf(f, " (geometry %.12g)", g->geometry_measure);
             fprintf(f, ", control volumes %.12g", g->box_volume);
@@ -271,14 +280,17 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
             fprintf(f, "; obtuse %lld", (long long)r->obtuse);
             for (int32_t i = 0; i < r->nregions; i++)
                 if (r->regions[i].obtuse)
-                    fprintf(f, " (region %d: %lld)", (int)r->regions[i].region,
+                    fprintf(f, " (region %d%s%s: %lld)", (int)r->regions[i].region,
+                            r->regions[i].name[0] ? " " : "",
+                            r->regions[i].material[0] ? r->regions[i].material
+                                                      : r->regions[i].name,
                             (long long)r->regions[i].obtuse);
         }
         for (int32_t i = 0; i < r->ninterfaces; i++) {
             const nof_check_interface *it = &r->interfaces[i];
             fprintf(f, "\n             anisotropy |e|/h at ");
             if (it->marker != NOF_NONE)
-                fprintf(f, "marker %d, ", (int)it->marker);
+                fprintf(f, "marker %d%s%s, ", (int)it->marker, it->name[0] ? " " : "", it->name);
             if (it->region_b != NOF_NONE)
                 fprintf(f, "regions %d|%d", (int)it->region_a, (int)it->region_b);
             else
