@@ -327,8 +327,12 @@ static void test_conformity_to_geometry(void **state)
     nof_idx e[] = {0, 1, 4, 1, 2, 4, 0, 4, 3, 4, 2, 3};
     int32_t reg[] = {1, 1, 2, 2};
     nof_mesh *m = make_mesh(2, x, 5, e, 4, reg);
+    assert_int_equal(nof_mesh_add_region(m, 2, "upper", "Oxide"), 0);
     nof_check_report r;
     run(m, g, &r);
+    assert_string_equal(r.regions[1].name, "upper");
+    assert_string_equal(r.regions[1].material, "Oxide");
+    assert_string_equal(r.regions[0].name, "");
     assert_int_equal(r.missing_geometry_facets, 0);
     assert_int_equal(r.hull_off_geometry, 0);
     assert_int_equal(r.wrong_region_elements, 0);
