@@ -237,6 +237,7 @@ static int split_params(boundary_grid *g, nof_idx j, int32_t k, const double *ts
     const int32_t marker = m->bmarker[j], left = m->bregion[2 * j],
                   right = m->bregion[2 * j + 1];
     const uint32_t flags = m->bflags[j];
+    const int32_t facet = m->bfacet ? m->bfacet[j] : NOF_NONE; /* the pieces lie on it too */
     const double cap = g->cap[j], lim_b = g->lim[2 * j + 1];
     const nof_idx after = g->next[j];
     nof_idx prev_ent = j, prev_pt = a;
@@ -260,6 +261,8 @@ static int split_params(boundary_grid *g, nof_idx j, int32_t k, const double *ts
             rc = h->mesh_add_boundary(m, v, marker, left, right, flags, &ent);
             if (rc)
                 return h->fail(g->st, rc, "boundary grid: cannot add a boundary entity");
+            if (m->bfacet)
+                m->bfacet[ent] = facet;
             g->cap[ent] = cap;
             g->lim[2 * ent] = HUGE_VAL;
             g->lim[2 * ent + 1] = (i == k) ? lim_b : HUGE_VAL;
@@ -452,10 +455,11 @@ int boundary_grid_finish(boundary_grid *g)
     int32_t *bm = malloc((size_t)(nb ? nb : 1) * sizeof *bm);
     int32_t *br = malloc((size_t)(nb ? nb : 1) * 2 * sizeof *br);
     uint32_t *bf = malloc((size_t)(nb ? nb : 1) * sizeof *bf);
+    int32_t *bfc = malloc((size_t)(nb ? nb : 1) * sizeof *bfc);
     double *cap = malloc((size_t)(nb ? nb : 1) * sizeof *cap);
     double *lim = malloc((size_t)(nb ? nb : 1) * 2 * sizeof *lim);
     int rc = 0;
-    if (!order || !placed || !bv || !bm || !br || !bf || !cap || !lim) {
+    if (!order || !placed || !bv || !bm || !br || !bf || !bfc || !cap || !lim) {
         rc = grid_nomem(g);
         goto out;
     }
@@ -476,6 +480,7 @@ int boundary_grid_finish(boundary_grid *g)
         br[2 * i] = m->bregion[2 * e];
         br[2 * i + 1] = m->bregion[2 * e + 1];
         bf[i] = m->bflags[e];
+        bfc[i] = m->bfacet ? m->bfacet[e] : NOF_NONE;
         cap[i] = g->cap[e];
         lim[2 * i] = g->lim[2 * e];
         lim[2 * i + 1] = g->lim[2 * e + 1];
@@ -484,6 +489,8 @@ int boundary_grid_finish(boundary_grid *g)
     memcpy(m->bmarker, bm, (size_t)nb * sizeof *bm);
     memcpy(m->bregion, br, (size_t)nb * 2 * sizeof *br);
     memcpy(m->bflags, bf, (size_t)nb * sizeof *bf);
+    if (m->bfacet)
+        memcpy(m->bfacet, bfc, (size_t)nb * sizeof *bfc);
     memcpy(g->cap, cap, (size_t)nb * sizeof *cap);
     memcpy(g->lim, lim, (size_t)nb * 2 * sizeof *lim);
     /* the new order is the order of the input: rebuild links and incidence to match */
@@ -504,6 +511,7 @@ out:
     free(bm);
     free(br);
     free(bf);
+    free(bfc);
     free(cap);
     free(lim);
     return rc;

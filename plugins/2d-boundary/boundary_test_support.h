@@ -158,8 +158,8 @@ static inline long support_inputs_kept(const nof_mesh *before, const nof_mesh *a
     return bad;
 }
 
-/* Every point is used by a boundary edge and every edge keeps a marker / region pair
- * that existed in `before`.  Returns the number of violations. */
+/* Every point is used by a boundary edge and every edge keeps a marker / region pair /
+ * flags / input segment (bfacet) combination that existed in `before`.  Returns the number of violations. */
 static inline long support_grid_consistent(const nof_mesh *before, const nof_mesh *after)
 {
     long bad = 0;
@@ -171,7 +171,8 @@ static inline long support_grid_consistent(const nof_mesh *before, const nof_mes
             found = before->bmarker[i] == after->bmarker[j] &&
                     before->bregion[2 * i] == after->bregion[2 * j] &&
                     before->bregion[2 * i + 1] == after->bregion[2 * j + 1] &&
-                    before->bflags[i] == after->bflags[j];
+                    before->bflags[i] == after->bflags[j] &&
+                    (!before->bfacet || before->bfacet[i] == after->bfacet[j]);
         bad += !found;
     }
     for (nof_idx v = 0; v < after->np; v++)

@@ -937,6 +937,8 @@ static int compact(block *b, unsigned char *dead_pt, unsigned char *dead_ent)
         m->bregion[2 * e] = m->bregion[2 * j];
         m->bregion[2 * e + 1] = m->bregion[2 * j + 1];
         m->bflags[e] = m->bflags[j];
+        if (m->bfacet)
+            m->bfacet[e] = m->bfacet[j];
         e++;
     }
     m->nb = e;
@@ -1036,10 +1038,13 @@ static int rebuild_chains(block *b, chain_plan *plans, thin_block_result *res)
             const nof_idx old = b->cent[k0 + e];
             const int forward = m->bverts[2 * old] == b->cvert[k0 + e];
             const nof_idx v[2] = {forward ? ids[i] : ids[i2], forward ? ids[i2] : ids[i]};
+            nof_idx added = NOF_NONE;
             rc = h->mesh_add_boundary(m, v, m->bmarker[old], m->bregion[2 * old],
-                                      m->bregion[2 * old + 1], m->bflags[old], NULL);
+                                      m->bregion[2 * old + 1], m->bflags[old], &added);
             if (rc)
                 rc = h->fail(b->st, rc, "2d-thin: cannot add a boundary entity");
+            else if (m->bfacet) /* on the input segment of the old edge it replaces */
+                m->bfacet[added] = m->bfacet[old];
         }
         free(ids);
     }
