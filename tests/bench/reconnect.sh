@@ -14,14 +14,17 @@
 #                 the differences): largest angle, obtuse triangles, p90 / max of the
 #                 aspect ratio l / rho (`noffset check --json`, run once: output is
 #                 deterministic)
-#   final         largest angle, obtuse triangles, median first-layer anisotropy |e|/h at
-#                 interfaces, and the BMCDT verdict of the final mesh
+#   final         largest angle, obtuse triangles, median first-layer anisotropy |e|/h on
+#                 the growing sides of the layered interfaces (the shared tool
+#                 ../shared/tools/verify/aniso2d.py, median of its per-side medians), and
+#                 the BMCDT verdict of the final mesh
 #   RUNS     runs per pipeline and geometry (default 5)
 #   BENCH_GEOMETRY  one .poly instead of all public 2D geometries
 BUILD=${BUILD:-build}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 noffset="$top/$BUILD/bin/noffset"
 geodir=$(cd "$top/.." && pwd)/shared/geometry
+aniso=$(cd "$top/.." && pwd)/shared/tools/verify/aniso2d.py
 runs=${RUNS:-5}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -51,7 +54,8 @@ for geo in $geos; do
         "$noffset" run "$tmp/$p-layered.json" -i "$geo" -o "$tmp/$g.$p.layered.msh" -q >/dev/null 2>&1 &&
             "$noffset" check "$tmp/$g.$p.layered.msh" --json >"$tmp/$g.$p.layered.check.json" 2>/dev/null
         "$noffset" run "$pipe" -i "$geo" -o "$tmp/$g.$p.msh" -q >/dev/null 2>&1 &&
-            "$noffset" check "$tmp/$g.$p.msh" --json >"$tmp/$g.$p.check.json" 2>/dev/null
+            "$noffset" check "$tmp/$g.$p.msh" --json >"$tmp/$g.$p.check.json" 2>/dev/null &&
+            /usr/bin/python3 "$aniso" "$tmp/$g.$p.msh" "$side" --min 0 >"$tmp/$g.$p.aniso" 2>/dev/null
     done
     echo "$g" >>"$tmp/list"
 done
@@ -92,8 +96,9 @@ for g in names:
         lay, fin = check(g, "AB"[i], True), check(g, "AB"[i], False)
         lq, fq = lay.get("quality", {}), fin.get("quality", {})
         asp = lq.get("aspect_ratio", {})
-        an = [x["anisotropy"]["median"] for x in fq.get("interface_anisotropy", [])
-              if x.get("region_b") is not None and x["anisotropy"].get("n")]
+        af = f"{tmp}/{g}.{'AB'[i]}.aniso"
+        an = [float(r.split()[2]) for r in (open(af).read().split("\n") if os.path.exists(af) else [])
+              if len(r.split()) == 4 and int(r.split()[3]) > 0]
         kept = med(rows, "2d-bmcdt: front_edges_kept_fraction", i)
         mem = med(rows, "peak memory [MB]", i)
         verdict = med(rows, "check verdict.bmcdt", i)
