@@ -1,7 +1,8 @@
 /* 2d-noffset: layers of stretched quadrilaterals grown from the interfaces into each
  * region (thesis 3.2, 2D-Noffset with 2D-Terminateline).  The growth is in
- * 2d-noffset_front.c, node creation in 2d-noffset_image.c, the exact conflict tests in
- * 2d-noffset_geom.c and the Alternating Digital Tree in 2d-noffset_adt.c. */
+ * 2d-noffset_front.c (its state in noffset2d_state.h), the subdivision in
+ * 2d-noffset_subdivide.c, node creation in 2d-noffset_image.c, the exact conflict tests
+ * in 2d-noffset_geom.c and the Alternating Digital Tree in 2d-noffset_adt.c. */
 #include <math.h>
 
 #include <noffset/noffset.h>
