@@ -7,13 +7,14 @@
  * perpendicular from P on B|C - wherever B is thinner than `thickness` there.  The old
  * points of B|C between matched images are removed when that changes the geometry by no
  * more than deviationdist and deviationportion * (local thickness); a point that must stay
- * (a junction, a corner that bends by more than `angle`, an input vertex when move_input
- * is off, or a point whose removal would move the face too far) gets a partner on A|B
- * instead: the nearest non-input point of A|B is re-placed onto its mirror image when that
- * is close, else the mirror image is inserted.  The growth lines started from both faces
- * then meet in the middle of the layer (Fig. 3.11).  Elsewhere the grid is left alone.
- * With balancing on, the grid is re-balanced afterwards (a few unmatched points may
- * appear at the ends of a matched stretch; they are counted). */
+ * (a junction, an input vertex - unless move_input allows removing those that bend by no
+ * more than `angle` -, or a point whose removal would move the face too far) gets a
+ * partner on A|B instead: a close image is made to coincide with it (re-placing a
+ * non-input point of either face), else its mirror image is inserted on A|B and matched
+ * in the next round.  The growth lines started from both faces then meet in the middle of
+ * the layer (Fig. 3.11).  Elsewhere the grid is left alone.  With balancing on, the grid
+ * is re-balanced afterwards, tolerating the stretch of mirrored edges (unmatched points it
+ * still adds are counted).  2d-thin_match.c has the details. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
