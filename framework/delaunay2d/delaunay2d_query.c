@@ -210,7 +210,8 @@ nof_idx dt2_diametral_intruders(const nof_dt2 *dt, nof_idx a, nof_idx b, nof_idx
                 nof_in_diametral(2, pa, pb, dt2_xy(dt, x)) > 0 && cav_push(&cand, &nc, &ccap, x))
                 goto cand_done;
         }
-    qsort(cand, (size_t)nc, sizeof *cand, cmp_idx);
+    if (nc > 1)
+        qsort(cand, (size_t)nc, sizeof *cand, cmp_idx);
     for (nof_idx k = 0; k < nc; k++)
         if (k == 0 || cand[k] != cand[k - 1]) {
             if (n < cap)
