@@ -203,16 +203,6 @@ int boundary_grid_subdivide(boundary_grid *g, nof_idx j, int32_t k, nof_idx *las
     return split_params(g, j, k, NULL, last);
 }
 
-int boundary_grid_split_at(boundary_grid *g, nof_idx j, double t, nof_idx *pt)
-{
-    if (!(t > 0 && t < 1))
-        return g->h->fail(g->st, NOF_EINVAL, "boundary grid: split parameter %g outside (0, 1)", t);
-    int rc = split_params(g, j, 2, &t, NULL);
-    if (rc == 0 && pt)
-        *pt = g->m->bverts[2 * j + 1];
-    return rc;
-}
-
 static int split_params(boundary_grid *g, nof_idx j, int32_t k, const double *ts, nof_idx *last)
 {
     nof_mesh *m = g->m;
@@ -249,7 +239,6 @@ static int split_params(boundary_grid *g, nof_idx j, int32_t k, const double *ts
             rc = h->mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, NOF_PF_BOUNDARY, &pt);
             if (rc)
                 return h->fail(g->st, rc, "boundary grid: cannot add a point");
-            g->splits++;
         }
         nof_idx ent = j;
         if (i == 1) {

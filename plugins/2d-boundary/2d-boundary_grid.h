@@ -35,7 +35,6 @@ typedef struct boundary_grid {
     int32_t *ninc, *cinc;
     int64_t max_points; /* budget: fail with NOF_EALGO beyond this many points */
     double balance_slack; /* balancing accepts ratios up to 2 (1 + slack); 0 after init */
-    nof_idx splits;     /* points added so far */
 } boundary_grid;
 
 int boundary_grid_init(boundary_grid *g, const nof_host *h, nof_stage *st, nof_mesh *m,
@@ -57,10 +56,6 @@ double boundary_grid_allowed(const boundary_grid *g, nof_idx j);
  * Entity j keeps the first piece; the others are appended.  *last (optional) receives the
  * piece that ends at the old second vertex. */
 int boundary_grid_subdivide(boundary_grid *g, nof_idx j, int32_t k, nof_idx *last);
-
-/* Splits entity j at the point a + t (b - a), 0 < t < 1: j keeps a -> new point, the
- * appended entity goes on to b.  *pt (optional) receives the new point. */
-int boundary_grid_split_at(boundary_grid *g, nof_idx j, double t, nof_idx *pt);
 
 /* Splits entity j at the parameters ts[0] < ... < ts[k-2] in (0, 1) into k pieces
  * (pieces linked by g->next from j; *last as in boundary_grid_subdivide). */
