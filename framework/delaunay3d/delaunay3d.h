@@ -26,6 +26,7 @@ int nof_dt3_flip32(nof_dt3 *dt, nof_idx a, nof_idx b);
 nof_idx nof_dt3_tet_slots(const nof_dt3 *dt);
 int nof_dt3_tet(const nof_dt3 *dt, nof_idx t, nof_idx v[4], nof_idx n[4], uint32_t *lockbits);
 int nof_dt3_validate(nof_dt3 *dt, int delaunay, nof_idx *bad);
+int32_t nof_dt3_tet_region(const nof_dt3 *dt, nof_idx t);
 
 /* The table handed to plugins. */
 extern const struct nof_dt3_api nof_dt3_table;

@@ -79,6 +79,13 @@ int nof_dt3_tet(const nof_dt3 *dt, nof_idx t, nof_idx v[4], nof_idx n[4], uint32
     return 0;
 }
 
+int32_t nof_dt3_tet_region(const nof_dt3 *dt, nof_idx t)
+{
+    if (t < 0 || t >= dt->nslots || (dt->tflags[t] & DT3_FREE) || dt3_is_ghost(dt, t))
+        return NOF_NONE;
+    return dt->treg ? dt->treg[t] : 0;
+}
+
 static int same_point(const double *a, const double *b)
 {
     return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];

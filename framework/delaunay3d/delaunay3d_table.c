@@ -23,4 +23,5 @@ const struct nof_dt3_api nof_dt3_table = {
     .tet_slots = nof_dt3_tet_slots,
     .tet = nof_dt3_tet,
     .validate = nof_dt3_validate,
+    .tet_region = nof_dt3_tet_region,
 };

@@ -120,6 +120,10 @@ typedef struct nof_dt3_api {
      * set, that no unlocked interior face is non-Delaunay (perturbed insphere).
      * *bad receives the number of violating faces.  Exact, for tests and checks. */
     int (*validate)(nof_dt3 *dt, int delaunay, nof_idx *bad);
+    /* Region of the live finite tetrahedron in slot t: the region it had in the mesh
+     * given to from_mesh (new tetrahedra take the region of the cavity tetrahedron they
+     * replace), 0 for a triangulation built by insert_points; NOF_NONE for a bad slot. */
+    int32_t (*tet_region)(const nof_dt3 *dt, nof_idx t);
 } nof_dt3_api;
 
 #endif
