@@ -9,9 +9,10 @@
  * are rounded) and the 3D Box coefficients (see docs/check.md).
  *
  * The mesh is checked as given: simplices first, then its cells split into simplices
- * (2D polygons: Delaunay triangulation of the convex polygon; 3D prisms: three tetrahedra
- * with the smallest-vertex-index diagonal rule).  A non-convex polygon or a cell that
- * cannot be split is an invalid element.
+ * (2D polygons: a Delaunay split, each chord's apex the vertex whose circle holds no other;
+ * 3D prisms: three tetrahedra with the smallest-vertex-index diagonal rule, keeping the
+ * prism's orientation).  A cell without a split into positive pieces, or of another kind,
+ * is an invalid element.
  */
 #ifndef NOF_CHECK_CHECK_H
 #define NOF_CHECK_CHECK_H
