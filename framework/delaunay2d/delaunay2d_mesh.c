@@ -154,18 +154,20 @@ int dt2_import_mesh(const nof_mesh *m, uint32_t flags, nof_dt2 **out, char *msg,
     return 0;
 }
 
-/* Number of entries of the sorted list below x (the compaction of dropped slots). */
-static nof_idx count_below(const nof_idx *sorted, nof_idx n, nof_idx x)
+/* The kept slots as a bit set with a running count per 64-bit word: slot u becomes
+ * element before[u / 64] + (kept slots below u in its word).  A few hundred kilobytes for
+ * millions of triangles, and lookups stay in cache. */
+typedef struct kept_set {
+    uint64_t *bits;
+    nof_idx *before;
+} kept_set;
+
+static inline int kept(const kept_set *k, nof_idx u) { return (int)((k->bits[u >> 6] >> (u & 63)) & 1u); }
+
+static inline nof_idx kept_index(const kept_set *k, nof_idx u)
 {
-    nof_idx lo = 0, hi = n;
-    while (lo < hi) {
-        nof_idx mid = lo + (hi - lo) / 2;
-        if (sorted[mid] < x)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo;
+    uint64_t below = k->bits[u >> 6] & ((UINT64_C(1) << (u & 63)) - 1);
+    return k->before[u >> 6] + (nof_idx)__builtin_popcountll(below);
 }
 
 static int exported(const nof_dt2 *dt, nof_idx t)
@@ -270,33 +272,37 @@ int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
     }
     if ((flags & NOF_DT2_EXPORT_BOUNDARY) && export_boundary(dt, m))
         return NOF_ENOMEM;
-    /* the dropped slots, ascending: a kept slot t becomes element t - (dropped below t) */
-    nof_idx ndrop = 0;
-    for (nof_idx t = 0; t < dt->nt; t++)
-        ndrop += !exported(dt, t);
-    nof_idx *drop = nof_xrealloc_array(NULL, (size_t)(ndrop + 1), sizeof *drop);
-    if (!drop)
+    size_t nw = ((size_t)dt->nt + 63) / 64;
+    kept_set ks = {calloc(nw + 1, sizeof *ks.bits), malloc((nw + 1) * sizeof *ks.before)};
+    if (!ks.bits || !ks.before) {
+        free(ks.bits);
+        free(ks.before);
         return dt2_fail(dt, NOF_ENOMEM, "export_mesh: out of memory");
-    ndrop = 0;
-    for (nof_idx t = 0; t < dt->nt; t++)
-        if (!exported(dt, t))
-            drop[ndrop++] = t;
-    nof_idx ne = dt->nt - ndrop;
+    }
+    nof_idx ne = 0;
+    for (size_t w = 0; w < nw; w++) {
+        ks.before[w] = ne;
+        for (nof_idx t = (nof_idx)(64 * w); t < dt->nt && t < (nof_idx)(64 * w + 64); t++)
+            if (exported(dt, t))
+                ks.bits[w] |= UINT64_C(1) << (t & 63);
+        ne += (nof_idx)__builtin_popcountll(ks.bits[w]);
+    }
     nof_mesh_clear_elements(m);
     if (nof_mesh_reserve(m, m->np, m->nb, ne, m->ncell, m->ncellv)) {
-        free(drop);
+        free(ks.bits);
+        free(ks.before);
         return dt2_fail(dt, NOF_ENOMEM, "export_mesh: out of memory for %d triangles", (int)ne);
     }
     nof_idx e = 0;
     for (nof_idx t = 0; t < dt->nt; t++) {
-        if (!exported(dt, t))
+        if (!kept(&ks, t))
             continue;
         uint32_t lock = 0;
         for (int f = 0; f < 3; f++) {
             nof_idx h = 3 * t + f;
             m->elem[3 * e + f] = dt->tv[h];
             nof_idx n = dt->tn[h], u = n / 3;
-            m->adj[3 * e + f] = exported(dt, u) ? 3 * (u - count_below(drop, ndrop, u)) + n % 3 : NOF_NONE;
+            m->adj[3 * e + f] = kept(&ks, u) ? 3 * kept_index(&ks, u) + n % 3 : NOF_NONE;
             if (dt->hf[h] & HF_LOCKED)
                 lock |= 1u << f;
         }
@@ -304,8 +310,9 @@ int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
         m->elock[e] = lock;
         e++;
     }
+    free(ks.bits);
+    free(ks.before);
     m->ne = ne;
     m->adj_valid = 1;
-    free(drop);
     return 0;
 }
