@@ -143,35 +143,44 @@ static int mag_cmp(const pred_big *a, const pred_big *b)
 /* |r| = |a| + |b|; r may alias a or b. */
 static void mag_add(pred_big *r, const pred_big *a, const pred_big *b)
 {
-    int alen = a->len, blen = b->len;
-    int n = alen > blen ? alen : blen;
-    uint64_t carry = 0;
-    assert(n + 1 <= PRED_BIG_LIMBS);
-    for (int k = 0; k < n; k++) {
-        uint64_t x = k < alen ? a->limb[k] : 0, y = k < blen ? b->limb[k] : 0;
-        uint64_t s = x + carry;
-        uint64_t c = s < carry;
-        s += y;
-        c += s < y;
-        r->limb[k] = s;
-        carry = c;
+    if (a->len < b->len) { /* a is the longer one */
+        const pred_big *t = a;
+        a = b;
+        b = t;
     }
-    r->limb[n] = carry;
-    r->len = n + 1;
+    int alen = a->len, blen = b->len, k = 0;
+    uint64_t carry = 0;
+    assert(alen + 1 <= PRED_BIG_LIMBS);
+    for (; k < blen; k++) {
+        u128 s = (u128)a->limb[k] + b->limb[k] + carry;
+        r->limb[k] = (uint64_t)s;
+        carry = (uint64_t)(s >> 64);
+    }
+    for (; k < alen; k++) {
+        uint64_t s = a->limb[k] + carry;
+        carry = s < carry;
+        r->limb[k] = s;
+    }
+    r->limb[alen] = carry;
+    r->len = alen + 1;
 }
 
 /* |r| = |a| - |b| for |a| >= |b|; r may alias a or b. */
 static void mag_sub(pred_big *r, const pred_big *a, const pred_big *b)
 {
-    int alen = a->len, blen = b->len;
+    int alen = a->len, blen = b->len, k = 0;
     uint64_t borrow = 0;
-    for (int k = 0; k < alen; k++) {
-        uint64_t av = a->limb[k], bv = k < blen ? b->limb[k] : 0;
+    for (; k < blen; k++) {
+        uint64_t av = a->limb[k], bv = b->limb[k];
         uint64_t d = av - bv;
         uint64_t nb = av < bv;
         r->limb[k] = d - borrow;
-        nb += d < borrow;
-        borrow = nb;
+        borrow = nb + (d < borrow);
+    }
+    for (; k < alen; k++) {
+        uint64_t av = a->limb[k];
+        r->limb[k] = av - borrow;
+        borrow = av < borrow;
     }
     r->len = alen;
 }
@@ -221,9 +230,16 @@ void pred_big_mul(pred_big *r, const pred_big *a, const pred_big *b)
         r->len = r->limb[1] ? 2 : 1;
         return;
     }
-    memset(r->limb, 0, (size_t)n * sizeof r->limb[0]);
-    for (int i = 0; i < a->len; i++) {
-        uint64_t carry = 0, ai = a->limb[i];
+    uint64_t carry = 0;
+    for (int j = 0; j < b->len; j++) { /* the first row initialises r */
+        u128 t = (u128)a->limb[0] * b->limb[j] + carry;
+        r->limb[j] = (uint64_t)t;
+        carry = (uint64_t)(t >> 64);
+    }
+    r->limb[b->len] = carry;
+    for (int i = 1; i < a->len; i++) {
+        uint64_t ai = a->limb[i];
+        carry = 0;
         for (int j = 0; j < b->len; j++) {
             u128 t = (u128)ai * b->limb[j] + r->limb[i + j] + carry;
             r->limb[i + j] = (uint64_t)t;

@@ -7,5 +7,5 @@ if [ ! -x "$bin" ]; then
     echo "predicates: $bin is missing (make $bin)" >&2
     exit 1
 fi
-echo "== exact predicates =="
+echo "exact predicates, ns per call (input families: tests/bench/bench_predicates.c)"
 "$bin" "${PRED_BENCH_SECONDS:-0.3}"
