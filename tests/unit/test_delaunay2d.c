@@ -363,10 +363,14 @@ static void test_point_on_locked_edge(void **state)
     /* a point near the constraint does not see across it: the cavity stops there */
     double r[2] = {1.2, 1.0};
     assert_int_equal(dt2_cavity(dt, r, NOF_NONE, &cav), 0);
-    for (nof_idx k = 0; k < cav.nedge; k++) {
-        nof_idx e = cav.edge[k];
-        (void)e;
-    }
+    assert_int_equal(cav.where, NOF_DT2_IN_TRIANGLE);
+    double o0[2] = {0, 0}, o2[2] = {4, 4};
+    for (nof_idx k = 0; k < cav.ntri; k++)
+        for (int i = 0; i < 3; i++) {
+            nof_idx v = dt2_tri_vertex(dt, cav.tri[k], i);
+            if (v >= 0) /* every cavity triangle lies on r's side of the constraint y = x */
+                assert_true(nof_orient2d(o0, o2, dt2_vertex_xy(dt, v)) <= 0);
+        }
     assert_int_equal(dt2_insert(dt, r, NOF_NONE, &info), 0);
     assert_true(has_locked_edge(dt, 4, 0, 3));
     assert_consistent(dt, 1);
