@@ -20,7 +20,7 @@ static double urand(void)
     return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
 }
 
-static void assert_bmcdt(nof_mesh *m, const char *params, double *added)
+static void assert_bmcdt(nof_mesh *m, const char *params)
 {
     char msg[512], why[200];
     double unresolved = -1;
@@ -31,11 +31,6 @@ static void assert_bmcdt(nof_mesh *m, const char *params, double *added)
     const char *v = cdt_test_violation(m, 1, 1, why, sizeof why);
     if (v)
         fail_msg("%s: %s", v, why);
-    if (added) {
-        nof_error err = {0};
-        (void)err;
-        *added = m->np;
-    }
 }
 
 /* Every boundary entity lies on an input segment of the same marker and regions. */
@@ -88,7 +83,7 @@ static void test_thin_layer(void **state)
     (void)state;
     for (double d = 0.3; d > 1e-3; d /= 7) {
         nof_mesh *m = thin_stack(d), *input = nof_mesh_clone(m);
-        assert_bmcdt(m, NULL, NULL);
+        assert_bmcdt(m, NULL);
         assert_subsegments(m, input);
         assert_true(fabs(cdt_test_area(m, 2) - 10 * d) < 1e-9);
         assert_true(m->np > 9); /* the point below the interface encroaches it */
@@ -117,7 +112,7 @@ static void test_small_angles(void **state)
         assert_int_equal(nof_mesh_add_boundary(m, s2, 2, 2, NOF_NONE, 0, NULL), 0);
         m->bregion[1] = 2; /* the segment 0-1 now separates region 1 (left) and 2 (right) */
         nof_mesh *input = nof_mesh_clone(m);
-        assert_bmcdt(m, NULL, NULL);
+        assert_bmcdt(m, NULL);
         assert_subsegments(m, input);
         nof_mesh_free(m);
         nof_mesh_free(input);
@@ -142,7 +137,7 @@ static void test_random_stars(void **state)
         assert_true(cdt_test_polygon(m, 4, box, 1, 1, NOF_NONE) >= 0);
         assert_true(cdt_test_polygon(m, n, star, 2, 2, 1) >= 0);
         nof_mesh *input = nof_mesh_clone(m);
-        assert_bmcdt(m, NULL, NULL);
+        assert_bmcdt(m, NULL);
         assert_subsegments(m, input);
         double area = cdt_test_area(m, 1) + cdt_test_area(m, 2);
         assert_true(fabs(area - 36) < 1e-9);
@@ -171,8 +166,8 @@ static void test_deterministic(void **state)
 {
     (void)state;
     nof_mesh *a = thin_stack(0.02), *b = thin_stack(0.02);
-    assert_bmcdt(a, NULL, NULL);
-    assert_bmcdt(b, NULL, NULL);
+    assert_bmcdt(a, NULL);
+    assert_bmcdt(b, NULL);
     assert_int_equal(a->np, b->np);
     assert_int_equal(a->ne, b->ne);
     assert_memory_equal(a->xyz, b->xyz, sizeof(double) * 2 * (size_t)a->np);
