@@ -126,7 +126,6 @@ static int fit_for_expansions(double *x, int n, int degree, const coord_range *r
     return 1;
 }
 
-
 /* r = a*b - c*d */
 static void big_det2(pred_big *r, const pred_big *a, const pred_big *b, const pred_big *c,
                      const pred_big *d, pred_big *tmp)
