@@ -320,6 +320,12 @@ static int32_t find(rg *g, int32_t k)
 
 static int on_wall(const rg *g, int32_t k) { return g->img[k].wall_a != NOF_NONE; }
 
+/* an image that must stay where it is: on a wall, or an existing wall vertex */
+static int pinned(const rg *g, int32_t k)
+{
+    return on_wall(g, k) || g->img[k].status == IMG_IN;
+}
+
 /* merges two image clusters: the lower index is the root, the position the centroid */
 static void unite(rg *g, int32_t a, int32_t b)
 {
@@ -341,69 +347,93 @@ static void unite(rg *g, int32_t a, int32_t b)
     ra->x[1] = ra->sum[1] / ra->count;
 }
 
-/* A chain end P of a front edge with normal n and thickness h, next to the wall P-W (a
- * boundary that grows on neither side): the point of the wall at distance h from the
- * front edge's line, EXACTLY on the wall segment (the rounded point or a neighbour by
- * one ulp that orient2d puts on it).  1 when found. */
-static int wall_point(const rg *g, nof_idx P, nof_idx W, const double *n, double h, double x[2])
+/* 1 when the locked half-edge w (its triangle on the region side) is a wall: a geometry
+ * edge that does not grow into the region. */
+static int is_wall(const rg *g, nof_idx w)
 {
-    const double *xp = vxy(g, P), *xw = vxy(g, W);
-    double d[2] = {xw[0] - xp[0], xw[1] - xp[1]};
-    double len = hypot(d[0], d[1]), dn = d[0] * n[0] + d[1] * n[1];
-    if (!(len > 0) || !(dn > 0.17364817766693033 * len)) /* rises less than 10 degrees */
-        return 0;
-    double s = h / dn;
-    if (!(s < 0.9))
-        return 0; /* beyond this wall piece: the chain end moves along its normal */
-    double c[2] = {xp[0] + s * d[0], xp[1] + s * d[1]};
-    for (int q = 0; q < 9; q++) {
-        double y[2] = {c[0], c[1]};
-        int sx = q % 3 - 1, sy = q / 3 - 1;
-        if (sx)
-            y[0] = nextafter(y[0], sx > 0 ? HUGE_VAL : -HUGE_VAL);
-        if (sy)
-            y[1] = nextafter(y[1], sy > 0 ? HUGE_VAL : -HUGE_VAL);
-        if (g->pr->orient2d(xp, xw, y) == 0 && g->pr->in_diametral(2, xp, xw, y) > 0) {
-            x[0] = y[0];
-            x[1] = y[1];
+    int32_t tag;
+    int side;
+    return w != NOF_NONE && locked_side(g, w, &tag, &side) && tag >= 0 && tag < g->nb0 &&
+           !g->grows[2 * tag + side];
+}
+
+/* Where chain end P of a front edge (normal n, layer thickness h) goes along the wall that
+ * starts with half-edge w (the region on its left; leaving P when forward, arriving at P
+ * otherwise): the point of the wall at distance h from the front edge's line.  Walks up
+ * to 4 wall pieces.  The point lies EXACTLY on a piece (the rounded point or a neighbour
+ * by one ulp that orient2d puts on it), or is the wall vertex at an end of the piece
+ * when it is within a tenth of it (not P itself).  1 when found: *exist is that vertex, or
+ * NOF_NONE and x, (*pa, *pb) the point and the piece it splits. */
+static int slide_on_wall(const rg *g, nof_idx P, nof_idx w, int forward, const double *n,
+                         double h, double x[2], nof_idx *exist, nof_idx *pa, nof_idx *pb)
+{
+    const double *xp = vxy(g, P);
+    nof_idx cur = P;
+    for (int piece = 0; piece < 4 && is_wall(g, w); piece++) {
+        nof_idx far = forward ? he_to(g, w) : he_from(g, w);
+        if ((forward ? he_from(g, w) : he_to(g, w)) != cur || far < 0)
+            return 0;
+        const double *xc = vxy(g, cur), *xf = vxy(g, far);
+        double dc = (xc[0] - xp[0]) * n[0] + (xc[1] - xp[1]) * n[1];
+        double df = (xf[0] - xp[0]) * n[0] + (xf[1] - xp[1]) * n[1];
+        double len = hypot(xf[0] - xc[0], xf[1] - xc[1]);
+        if (!(df - dc > 0.17364817766693033 * len)) /* rises less than 10 degrees */
+            return 0;
+        if (df < h) {
+            cur = far;
+            w = forward ? next_locked(g, w) : prev_locked(g, w);
+            continue;
+        }
+        double u = (h - dc) / (df - dc);
+        if (u >= 0.9 || (u <= 0.1 && cur != P)) {
+            *exist = u >= 0.9 ? far : cur;
             return 1;
         }
+        double c[2] = {xc[0] + u * (xf[0] - xc[0]), xc[1] + u * (xf[1] - xc[1])};
+        for (int q = 0; q < 9; q++) {
+            double y[2] = {c[0], c[1]};
+            int sx = q % 3 - 1, sy = q / 3 - 1;
+            if (sx)
+                y[0] = nextafter(y[0], sx > 0 ? HUGE_VAL : -HUGE_VAL);
+            if (sy)
+                y[1] = nextafter(y[1], sy > 0 ? HUGE_VAL : -HUGE_VAL);
+            if (g->pr->orient2d(xc, xf, y) == 0 && g->pr->in_diametral(2, xc, xf, y) > 0) {
+                x[0] = y[0];
+                x[1] = y[1];
+                *exist = NOF_NONE;
+                *pa = cur;
+                *pb = far;
+                return 1;
+            }
+        }
+        return 0;
     }
     return 0;
 }
 
-/* The wall at chain end P of front edge e (at its start when at_start): the far vertex
- * of the locked edge next to e around P when it is a geometry edge that does not grow
- * into e's region; NOF_NONE otherwise. */
-static nof_idx wall_at(const rg *g, const rc_edge *e, int at_start)
-{
-    nof_idx he = g->k->find_edge(g->dt, e->a, e->b);
-    if (he == NOF_NONE)
-        return NOF_NONE;
-    nof_idx w = at_start ? prev_locked(g, he) : next_locked(g, he);
-    if (w == NOF_NONE)
-        return NOF_NONE;
-    int32_t tag;
-    int side;
-    if (!locked_side(g, w, &tag, &side) || tag < 0 || tag >= g->nb0 || g->grows[2 * tag + side])
-        return NOF_NONE;
-    return at_start ? he_from(g, w) : he_to(g, w);
-}
-
-/* The image of chain end p of edge ei: on the wall when possible, else along the normal. */
+/* The image of chain end p of edge ei (its start when at_start): on the wall next to it
+ * when possible, else along the edge's normal. */
 static int chain_end_image(rg *g, int32_t ei, int at_start, int32_t *out)
 {
     const rc_edge *e = &g->e[ei];
-    double n[2], img[3][2];
+    double n[2], img[3][2], x[2];
     nof_idx p = at_start ? e->a : e->b;
     noffset2d_left_normal(vxy(g, e->a), vxy(g, e->b), n);
-    nof_idx W = g->opt->slide ? wall_at(g, e, at_start) : NOF_NONE;
-    double x[2];
-    if (W != NOF_NONE && wall_point(g, p, W, n, g->eh[ei], x)) {
-        if (new_img(g, x, p, e->region, g->eh[ei], out))
+    nof_idx he = g->opt->slide ? g->k->find_edge(g->dt, e->a, e->b) : NOF_NONE;
+    nof_idx w = he == NOF_NONE ? NOF_NONE : at_start ? prev_locked(g, he) : next_locked(g, he);
+    nof_idx exist = NOF_NONE, pa = NOF_NONE, pb = NOF_NONE;
+    if (w != NOF_NONE && slide_on_wall(g, p, w, !at_start, n, g->eh[ei], x, &exist, &pa, &pb)) {
+        if (new_img(g, exist != NOF_NONE ? vxy(g, exist) : x, p, e->region, g->eh[ei], out))
             return NOF_ENOMEM;
-        g->img[*out].wall_a = p;
-        g->img[*out].wall_b = W;
+        rc_img *im = &g->img[*out];
+        if (exist != NOF_NONE) {
+            im->status = IMG_IN; /* an existing wall vertex: nothing to insert */
+            im->vertex = exist;
+            g->fig->wall_slides++;
+        } else {
+            im->wall_a = pa;
+            im->wall_b = pb;
+        }
         return 0;
     }
     if (at_start)
@@ -442,7 +472,18 @@ static int insert_image(rg *g, int32_t k, int32_t layer)
     const nof_dt2_api *kk = g->k;
     const double *p = im->x;
     im->status = IMG_REJECTED;
-    nof_idx t = walk_to(g, im->origin, p);
+    nof_idx t = NOF_NONE;
+    if (on_wall(g, k)) {
+        /* on the wall piece at its origin: the triangle on the region's side of it */
+        for (int side = 0; side < 2 && t == NOF_NONE; side++) {
+            nof_idx he = kk->find_edge(g->dt, side ? im->wall_b : im->wall_a,
+                                       side ? im->wall_a : im->wall_b);
+            if (he != NOF_NONE && kk->tri_label(g->dt, he / 3) == im->region)
+                t = he / 3;
+        }
+    } else {
+        t = walk_to(g, im->origin, p);
+    }
     if (t == NOF_NONE || kk->tri_label(g->dt, t) != im->region) {
         return reject(g, &g->fig->rej_region, "not visible in its region", im);
     }
@@ -478,8 +519,12 @@ static int insert_image(rg *g, int32_t k, int32_t layer)
         const double *xa = vxy(g, a), *xb = vxy(g, b);
         if (delta > 0 && point_segment_distance(p, xa, xb) < delta)
             return reject(g, &g->fig->rej_proximity, "close to a locked edge", im);
-        int front = tag < 0 || (tag < g->nb0 && g->grows[2 * tag + side]);
-        if (front) {
+        /* a boundary the layers grow from on this side carries them: images over it
+         * are expected (at corners they lean over it); 2d-bmcdt restores its diametral
+         * circle afterwards, as in the 2d-noffset flow */
+        if (tag >= 0 && tag < g->nb0 && g->grows[2 * tag + side])
+            continue;
+        if (tag < 0) {
             /* after the insertion the rim edge a->b has the triangle (a, b, p) on this
              * side and keeps its apex c on the other */
             nof_idx n = kk->neighbor(g->dt, he);
@@ -865,7 +910,7 @@ static int grow_layer(rg *g, int32_t *grown)
                 predicted = (b2[0] - a2[0]) * (b[0] - a[0]) + (b2[1] - a2[1]) * (b[1] - a[1]) <= 0;
             }
             if (!convex || predicted) {
-                if (on_wall(g, A) || on_wall(g, B)) {
+                if (pinned(g, A) || pinned(g, B)) {
                     /* a point on a wall stays there: a twist stops the edge */
                     if (!convex)
                         g->pent[ei] = PENT_KILLED;
@@ -1037,13 +1082,16 @@ static int publish(rg *g)
     nof_idx nb_before = m->nb;
     (void)nb_before;
     /* the locked edges become the boundary entities: the geometry's (split where a chain
-     * end slid along a wall) and the front edges, which are pure constraints */
+     * end slid along a wall) and the front edges, which are pure constraints; all of them
+     * are locked, as they were in the triangulation */
     int rc = g->k->export_mesh(g->dt, m, NOF_DT2_EXPORT_BOUNDARY);
     if (rc)
         return g->h->fail(g->st, rc, "2d-reconnect: %s", g->k->error(g->dt));
-    for (nof_idx j = 0; j < m->nb; j++)
+    for (nof_idx j = 0; j < m->nb; j++) {
+        m->bflags[j] |= NOF_BF_LOCKED; /* every entity is a constraint of the triangulation */
         if (m->bmarker[j] == NOF_NONE && !(m->bflags[j] & NOF_BF_GEOMETRY))
-            m->bflags[j] |= NOF_BF_FRONT | NOF_BF_LOCKED;
+            m->bflags[j] |= NOF_BF_FRONT;
+    }
     return 0;
 }
 
