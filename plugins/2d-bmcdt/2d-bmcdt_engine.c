@@ -392,9 +392,10 @@ static int place_on_edge(bmcdt_engine *e, nof_idx a, nof_idx b, const double *x0
 
 /* The point of a-b to split at: the projection of `toward` (NULL: midpoint), the midpoint
  * when that is within the margin of an end, on a power-of-two shell next to a small
- * angle.  *param receives the chosen parameter t of a + t (b - a). */
+ * angle.  The parameter t of a + t (b - a) stays in [margin, 1 - margin]: one doubling or
+ * halving brings a power of two into that range since margin <= 1/3. */
 static void split_point(const bmcdt_engine *e, nof_idx a, nof_idx b, const double *toward,
-                        double x[2], double *param)
+                        double x[2])
 {
     const double *pa = xy_of(e, a), *pb = xy_of(e, b);
     const double dx = pb[0] - pa[0], dy = pb[1] - pa[1], len2 = dx * dx + dy * dy;
@@ -416,11 +417,6 @@ static void split_point(const bmcdt_engine *e, nof_idx a, nof_idx b, const doubl
     }
     x[0] = pa[0] + t * dx;
     x[1] = pa[1] + t * dy;
-    if (t == 1.0 || t == 0.0) { /* unreachable for margin > 0; keep x inside */
-        x[0] = pa[0] + 0.5 * dx;
-        x[1] = pa[1] + 0.5 * dy;
-    }
-    *param = t;
 }
 
 static int split_locked(bmcdt_engine *e, nof_idx a, nof_idx b, const double *toward, int *split)
@@ -433,11 +429,11 @@ static int split_locked(bmcdt_engine *e, nof_idx a, nof_idx b, const double *tow
         return e->h->fail(e->st, NOF_EALGO,
                           "point budget of %d exhausted while restoring the BMCD (%d points "
                           "added); raise max_points", (int)e->max_points, (int)e->counts.points);
-    double x[2], t;
-    split_point(e, a, b, toward, x, &t);
+    double x[2];
+    split_point(e, a, b, toward, x);
     int rc = place_on_edge(e, a, b, x, split);
     if (rc == 0 && !*split && toward) { /* the projection failed: the midpoint */
-        split_point(e, a, b, NULL, x, &t);
+        split_point(e, a, b, NULL, x);
         rc = place_on_edge(e, a, b, x, split);
     }
     return rc;
