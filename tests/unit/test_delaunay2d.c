@@ -291,6 +291,41 @@ static void test_random_segments(void **state)
     free(more);
 }
 
+/* Random segments between lattice points: many pass through other lattice points (all
+ * quadruples cocircular); every chain is collinear, every piece locked, the result CDT. */
+static void test_random_lattice_segments(void **state)
+{
+    (void)state;
+    int k = 15;
+    double *g = grid_points(k, 1, 1);
+    nof_dt2 *dt = build(g, k * k);
+    rng_state = 123;
+    int through = 0;
+    for (int s = 0; s < 80; s++) {
+        nof_idx a = (nof_idx)(urand() * k * k), b = (nof_idx)(urand() * k * k);
+        if (a == b)
+            continue;
+        int rc = dt2_insert_segment(dt, a, b, s);
+        assert_consistent(dt, 1);
+        if (rc) {
+            assert_int_equal(rc, NOF_EGEOM);
+            continue;
+        }
+        nof_idx n;
+        const nof_idx *c = dt2_segment_chain(dt, &n);
+        assert_int_equal(c[0], a);
+        assert_int_equal(c[n - 1], b);
+        through += n > 2;
+        for (nof_idx i = 0; i + 1 < n; i++) {
+            assert_true(nof_orient2d(g + 2 * a, g + 2 * b, g + 2 * c[i + 1]) == 0);
+            assert_true(has_locked_edge(dt, c[i], c[i + 1], s));
+        }
+    }
+    assert_true(through > 3);
+    dt2_destroy(dt);
+    free(g);
+}
+
 static void test_locked_flips_and_violations(void **state)
 {
     (void)state;
@@ -696,6 +731,7 @@ int main(void)
         cmocka_unit_test(test_incremental),
         cmocka_unit_test(test_segment_through_vertices),
         cmocka_unit_test(test_random_segments),
+        cmocka_unit_test(test_random_lattice_segments),
         cmocka_unit_test(test_locked_flips_and_violations),
         cmocka_unit_test(test_point_on_locked_edge),
         cmocka_unit_test(test_cavity_query),
