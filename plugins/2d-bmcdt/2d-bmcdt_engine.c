@@ -161,7 +161,7 @@ static int triangulate_without_box(bmcdt_engine *e, const nof_mesh *m)
     }
     int rc = k->insert_points(e->dt, m->xyz, m->np, vof);
     for (nof_idx j = 0; j < m->nb && rc == 0; j++)
-        if ((m->bflags[j] & NOF_BF_LOCKED) && vof[m->bverts[2 * j]] != vof[m->bverts[2 * j + 1]])
+        if (vof[m->bverts[2 * j]] != vof[m->bverts[2 * j + 1]])
             rc = k->insert_segment(e->dt, vof[m->bverts[2 * j]], vof[m->bverts[2 * j + 1]], (int32_t)j);
     free(vof);
     return rc ? kernel_fail(e, rc, "triangulating the layered mesh") : 0;
@@ -180,7 +180,9 @@ int bmcdt_engine_init(bmcdt_engine *e, const nof_host *h, nof_stage *st, const n
     if (!e->k)
         return h->fail(st, NOF_EUNSUP, "the host has no 2D Delaunay kernel");
     char msg[512];
-    int rc = e->k->import_mesh(m, NOF_DT2_IMPORT_LOCKED_ONLY, &e->dt, msg, sizeof msg);
+    /* every entity is a constraint: geometry read from a mesh file carries no lock bit,
+     * and export replaces the entities by the locked edges */
+    int rc = e->k->import_mesh(m, 0, &e->dt, msg, sizeof msg);
     if (rc == NOF_EALGO) {
         h->log(st, NOF_LOG_DEBUG, "import_mesh: %s; triangulating without its bounding box", msg);
         rc = triangulate_without_box(e, m);
