@@ -291,9 +291,10 @@ static int split_has_edge(const nof_dt3 *dt, nof_idx a, nof_idx b)
 #define DT3_MARK (-2)
 #define DT3_UNKNOWN (-2)
 
+/* Position of x, which is a vertex of v (branch-free: the compares are unpredictable). */
 static inline int pos_of(const nof_idx *v, nof_idx x)
 {
-    return v[0] == x ? 0 : v[1] == x ? 1 : v[2] == x ? 2 : 3;
+    return (v[1] == x) + 2 * (v[2] == x) + 3 * (v[3] == x);
 }
 
 /* The new tetrahedron on boundary face (c, f) has, opposite its vertex j (j != f), the
