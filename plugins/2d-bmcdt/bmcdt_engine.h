@@ -76,8 +76,8 @@ typedef struct bmcdt_engine {
 
 /* Imports the mesh's points and boundary entities (all of them constraints) into a
  * constrained Delaunay triangulation (existing elements and cells are ignored: the CDT of
- * the same points is what edge flips of them would give).  Points are split at no more
- * than max_points kernel vertices in total.  0 or h->fail's code. */
+ * the same points is what edge flips of them would give).  Splitting fails once the
+ * triangulation has max_points vertices.  0 or h->fail's code. */
 int bmcdt_engine_init(bmcdt_engine *e, const nof_host *h, nof_stage *st, const nof_mesh *m,
                       double margin, nof_idx max_points);
 void bmcdt_engine_free(bmcdt_engine *e);
