@@ -15,13 +15,14 @@ run_one() { # name command...
     name=$1
     shift
     log=$(mktemp)
+    t0=$(date +%s)
     if "$@" >"$log" 2>&1; then
         pass=$((pass + 1))
-        echo "ok   $name"
+        echo "ok   $name ($(($(date +%s) - t0)) s)"
     else
         fail=$((fail + 1))
         failed="$failed $name"
-        echo "FAIL $name"
+        echo "FAIL $name ($(($(date +%s) - t0)) s)"
         sed 's/^/    | /' "$log" | tail -n 40
     fi
     rm -f "$log"
