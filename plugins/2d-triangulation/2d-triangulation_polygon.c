@@ -21,8 +21,7 @@ typedef struct ctx {
     int32_t nedge, edgecap;
     poly *stack;
     int32_t nstack, stackcap;
-    double *dist;  /* scratch: squared distances */
-    char *tried;
+    struct partner *cand; /* scratch: candidate partners by distance */
     int32_t scratchcap;
 } ctx;
 
@@ -83,18 +82,58 @@ static int in_cone(const ctx *c, nof_idx prev, nof_idx cur, nof_idx next, nof_id
     return c->p->orient2d(a, b, v) > 0 || c->p->orient2d(b, d, v) > 0;
 }
 
+typedef struct partner {
+    double d; /* squared distance */
+    int32_t j; /* position */
+} partner;
+
+/* (distance, position) order: deterministic among equal distances */
+static int partner_less(const partner *x, const partner *y)
+{
+    return x->d < y->d || (x->d == y->d && x->j < y->j);
+}
+
+static int cmp_partner(const void *x, const void *y)
+{
+    const partner *p = x, *q = y;
+    return partner_less(p, q) ? -1 : partner_less(q, p) ? 1 : 0;
+}
+
+/* moves the k smallest of a[0..n-1] to the front (quickselect, middle pivot) */
+static void select_smallest(partner *a, int32_t n, int32_t k)
+{
+    int32_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        partner pv = a[lo + (hi - lo) / 2];
+        int32_t i = lo, j = hi;
+        while (i <= j) {
+            while (partner_less(&a[i], &pv))
+                i++;
+            while (partner_less(&pv, &a[j]))
+                j--;
+            if (i <= j) {
+                partner t = a[i];
+                a[i++] = a[j];
+                a[j--] = t;
+            }
+        }
+        if (k - 1 <= j)
+            hi = j;
+        else if (k - 1 >= i)
+            lo = i;
+        else
+            break;
+    }
+}
+
 static int scratch(ctx *c, int32_t n)
 {
     if (n <= c->scratchcap)
         return 0;
-    double *d = realloc(c->dist, (size_t)n * sizeof *d);
-    if (d)
-        c->dist = d;
-    char *t = realloc(c->tried, (size_t)n);
-    if (t)
-        c->tried = t;
-    if (!d || !t)
+    partner *p = realloc(c->cand, (size_t)n * sizeof *p);
+    if (!p)
         return NOF_ENOMEM;
+    c->cand = p;
     c->scratchcap = n;
     return 0;
 }
@@ -136,30 +175,35 @@ static double min_split_angle(const ctx *c, nof_idx fp, nof_idx f, nof_idx fn, n
 /* A position j of qv whose id can be joined to id `from` (cone fprev, from, fnext) by a
  * valid diagonal: the nearest one that makes no sliver angle, else the valid one with the
  * widest angle among the candidates tried (skipping r_self and its neighbours when qv is
- * the polygon of `from`).  Returns j, -1 when none exists, -2 when out of memory. */
+ * the polygon of `from`; only among the nearest few unless exhaustive).  Returns j, -1
+ * when none exists, -2 when out of memory. */
 static int32_t nearest_partner(ctx *c, nof_idx fprev, nof_idx from, nof_idx fnext,
-                               const nof_idx *qv, int32_t qn, int32_t r_self)
+                               const nof_idx *qv, int32_t qn, int32_t r_self, int exhaustive)
 {
     if (scratch(c, qn))
         return -2;
+    int32_t nc = 0;
     for (int32_t j = 0; j < qn; j++) {
-        c->dist[j] = d2(X(c, from), X(c, qv[j]));
-        c->tried[j] = 0;
         if (qv[j] == from)
-            c->tried[j] = 1;
+            continue;
         if (r_self >= 0 && (j == r_self || j == (r_self + 1) % qn || j == (r_self + qn - 1) % qn))
-            c->tried[j] = 1;
+            continue;
+        c->cand[nc].d = d2(X(c, from), X(c, qv[j]));
+        c->cand[nc++].j = j;
     }
+    /* the nearest few first (selected, then sorted); the rest only when none of them
+     * gives a valid diagonal */
+    int32_t head = nc < PARTNER_TRIES + 16 ? nc : PARTNER_TRIES + 16;
+    select_smallest(c->cand, nc, head);
+    qsort(c->cand, (size_t)head, sizeof *c->cand, cmp_partner);
     int32_t fallback = -1;
     double fallback_angle = -1;
-    for (int32_t tries = 0;; tries++) {
-        int32_t best = -1;
-        for (int32_t j = 0; j < qn; j++)
-            if (!c->tried[j] && (best < 0 || c->dist[j] < c->dist[best]))
-                best = j;
-        if (best < 0)
-            return fallback;
-        c->tried[best] = 1;
+    for (int32_t t = 0; t < nc; t++) {
+        if (t == head && !exhaustive)
+            break;
+        if (t == head)
+            qsort(c->cand + head, (size_t)(nc - head), sizeof *c->cand, cmp_partner);
+        int32_t best = c->cand[t].j;
         nof_idx w = qv[best];
         nof_idx wp = qv[(best + qn - 1) % qn], wn = qv[(best + 1) % qn];
         if (!(in_cone(c, fprev, from, fnext, w) && in_cone(c, wp, w, wn, from) &&
@@ -172,9 +216,10 @@ static int32_t nearest_partner(ctx *c, nof_idx fprev, nof_idx from, nof_idx fnex
             fallback = best;
             fallback_angle = angle;
         }
-        if (tries >= PARTNER_TRIES)
+        if (t >= PARTNER_TRIES)
             return fallback;
     }
+    return fallback;
 }
 
 static int push(ctx *c, nof_idx *v, int32_t n)
@@ -267,7 +312,9 @@ static int cut(ctx *c, nof_idx *v, int32_t n, triangulation2d_out *out)
                 continue;
             if (reflex)
                 must = 1;
-            int32_t j = nearest_partner(c, a, b, d, v, n, r);
+            /* a reflex vertex must be cut (a diagonal always exists); a nearly straight
+             * one only when a near partner is valid */
+            int32_t j = nearest_partner(c, a, b, d, v, n, r, reflex);
             if (j == -2)
                 return NOF_ENOMEM;
             if (j < 0)
@@ -360,7 +407,8 @@ static int bridge(ctx *c, nof_idx **o, int32_t *on, const nof_idx *h, int32_t hn
 {
     for (int32_t hi = 0; hi < hn; hi++) {
         nof_idx from = h[hi];
-        int32_t j = nearest_partner(c, h[(hi + hn - 1) % hn], from, h[(hi + 1) % hn], *o, *on, -1);
+        int32_t j = nearest_partner(c, h[(hi + hn - 1) % hn], from, h[(hi + 1) % hn], *o, *on, -1,
+                                    1);
         if (j == -2)
             return NOF_ENOMEM;
         if (j < 0)
@@ -512,8 +560,7 @@ done:
     free(owner);
     free(c.stack);
     free(c.edge);
-    free(c.dist);
-    free(c.tried);
+    free(c.cand);
     noffset2d_adt_free(c.adt);
     return rc;
 }
