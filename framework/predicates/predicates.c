@@ -18,12 +18,16 @@
  * (first-order tail terms) with his bounds; for incircle, insphere and in_diametral they
  * go straight to stage D, which is faster there than long tail expansions (measured);
  * incircle and insphere also prefer D when the integers fit in one limb.
+ * Stage N (narrow integers) comes first on the exact path: when the coordinates span few
+ * bits, the determinant is evaluated in 128-bit integers.
  * Stage D (integers): all coordinates as integers in units of 2^lsb, any finite input.
  * in_equatorial (degree 6, rarely hot) goes from the filter straight to stage D.
  */
 #include "predicates/predicates.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "predicates/bigint.h"
 #include "predicates/expansion.h"
@@ -126,6 +130,41 @@ static int fit_for_expansions(double *x, int n, int degree, const coord_range *r
     return 1;
 }
 
+/* ---- stage N: narrow integers -----------------------------------------------------------
+ * When the coordinates of a call span few bits (top - lsb small: integer grids, values
+ * with few significant bits), they are small integers in units of 2^lsb and the whole
+ * determinant fits in a signed 128-bit integer: the cheapest exact evaluation.  With
+ * B = top - lsb + 2, differences are below 2^B; each limit below keeps every
+ * intermediate below 2^127. */
+
+__extension__ typedef __int128 i128;
+
+#define NARROW_ORIENT2D 61  /* 2B + 1 <= 127 */
+#define NARROW_INCIRCLE 28  /* minors, lifts < 2^(2B+1); det < 2^(4B+4) */
+#define NARROW_ORIENT3D 39  /* det < 2^(3B+3) */
+#define NARROW_INSPHERE 22  /* cofactors < 2^(3B+3), lifts < 2^(2B+2); det < 2^(5B+7) */
+#define NARROW_DIAMETRAL 60 /* det < 2^(2B+2) */
+
+/* The coordinates in units of 2^lsb, when they span at most max_spread bits. */
+static int narrow_integers(const double *x, int n, const coord_range *r, int max_spread,
+                           int64_t *out)
+{
+    if (r->top - r->lsb > max_spread || r->lsb < -1022 || r->lsb > 1022)
+        return 0;
+    /* 2^-lsb, built from its bits; x * 2^-lsb is an exact integer below 2^62 */
+    uint64_t bits = (uint64_t)(1023 - r->lsb) << 52;
+    double f;
+    memcpy(&f, &bits, sizeof f);
+    for (int i = 0; i < n; i++)
+        out[i] = (int64_t)(x[i] * f);
+    return 1;
+}
+
+static double narrow_result(i128 det, int degree, int lsb)
+{
+    return pred_ldexp_keep_sign((double)det, (long)degree * lsb);
+}
+
 /* r = a*b - c*d */
 static void big_det2(pred_big *r, const pred_big *a, const pred_big *b, const pred_big *c,
                      const pred_big *d, pred_big *tmp)
@@ -187,6 +226,11 @@ static double orient2d_exact(const double *pa, const double *pb, const double *p
     coord_range r = scan_range(x, 6);
     if (r.kind != RANGE_FINITE)
         return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int64_t X[6];
+    if (narrow_integers(x, 6, &r, NARROW_ORIENT2D, X)) {
+        int64_t acx = X[0] - X[4], acy = X[1] - X[5], bcx = X[2] - X[4], bcy = X[3] - X[5];
+        return narrow_result((i128)acx * bcy - (i128)acy * bcx, 2, r.lsb);
+    }
     int s = 0;
     if (fit_for_expansions(x, 6, 2, &r, &s)) {
         const double *a = x, *b = x + 2, *c = x + 4;
@@ -320,6 +364,18 @@ static double incircle_exact(const double *pa, const double *pb, const double *p
     coord_range r = scan_range(x, 8);
     if (r.kind != RANGE_FINITE)
         return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int64_t X[8];
+    if (narrow_integers(x, 8, &r, NARROW_INCIRCLE, X)) {
+        int64_t adx = X[0] - X[6], ady = X[1] - X[7], bdx = X[2] - X[6], bdy = X[3] - X[7];
+        int64_t cdx = X[4] - X[6], cdy = X[5] - X[7];
+        i128 bc = (i128)bdx * cdy - (i128)cdx * bdy;
+        i128 ca = (i128)cdx * ady - (i128)adx * cdy;
+        i128 ab = (i128)adx * bdy - (i128)bdx * ady;
+        i128 alift = (i128)adx * adx + (i128)ady * ady;
+        i128 blift = (i128)bdx * bdx + (i128)bdy * bdy;
+        i128 clift = (i128)cdx * cdx + (i128)cdy * cdy;
+        return narrow_result(alift * bc + blift * ca + clift * ab, 4, r.lsb);
+    }
     int s = 0;
     if (fit_for_expansions(x, 8, 4, &r, &s)) {
         const double *a = x, *b = x + 2, *c = x + 4, *d = x + 6;
@@ -402,6 +458,17 @@ static double orient3d_exact(const double *pa, const double *pb, const double *p
     coord_range r = scan_range(x, 12);
     if (r.kind != RANGE_FINITE)
         return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int64_t X[12];
+    if (narrow_integers(x, 12, &r, NARROW_ORIENT3D, X)) {
+        int64_t v[9];
+        for (int i = 0; i < 9; i++)
+            v[i] = X[i] - X[9 + i % 3];
+        /* v[3k + j]: coordinate j of point k minus that of d */
+        i128 bc = (i128)v[3] * v[7] - (i128)v[6] * v[4];
+        i128 ca = (i128)v[6] * v[1] - (i128)v[0] * v[7];
+        i128 ab = (i128)v[0] * v[4] - (i128)v[3] * v[1];
+        return narrow_result(v[2] * bc + v[5] * ca + v[8] * ab, 3, r.lsb);
+    }
     int s = 0;
     if (fit_for_expansions(x, 12, 3, &r, &s)) {
         const double *a = x, *b = x + 3, *c = x + 6, *d = x + 9;
@@ -536,6 +603,27 @@ static double insphere_exact(const double *pa, const double *pb, const double *p
     coord_range r = scan_range(x, 15);
     if (r.kind != RANGE_FINITE)
         return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int64_t X[15];
+    if (narrow_integers(x, 15, &r, NARROW_INSPHERE, X)) {
+        int64_t v[4][3];
+        for (int k = 0; k < 4; k++)
+            for (int j = 0; j < 3; j++)
+                v[k][j] = X[3 * k + j] - X[12 + j];
+        i128 m[4][4]; /* m[i][k]: xy minor of points i and k */
+        for (int i = 0; i < 4; i++)
+            for (int k = 0; k < 4; k++)
+                m[i][k] = (i128)v[i][0] * v[k][1] - (i128)v[k][0] * v[i][1];
+        i128 lift[4];
+        for (int k = 0; k < 4; k++)
+            lift[k] = (i128)v[k][0] * v[k][0] + (i128)v[k][1] * v[k][1] + (i128)v[k][2] * v[k][2];
+        /* cofactor of points i j k: det[i; j; k] = iz m(j,k) - jz m(i,k) + kz m(i,j) */
+        i128 abc = v[0][2] * m[1][2] - v[1][2] * m[0][2] + v[2][2] * m[0][1];
+        i128 abd = v[0][2] * m[1][3] - v[1][2] * m[0][3] + v[3][2] * m[0][1];
+        i128 acd = v[0][2] * m[2][3] - v[2][2] * m[0][3] + v[3][2] * m[0][2];
+        i128 bcd = v[1][2] * m[2][3] - v[2][2] * m[1][3] + v[3][2] * m[1][2];
+        i128 det = (lift[3] * abc - lift[2] * abd) + (lift[1] * acd - lift[0] * bcd);
+        return narrow_result(det, 5, r.lsb);
+    }
     int s = 0;
     if (fit_for_expansions(x, 15, 5, &r, &s)) {
         const double *e = x + 12;
@@ -616,6 +704,13 @@ static double diametral_exact(int dim, const double *pa, const double *pb, const
     coord_range r = scan_range(x, n);
     if (r.kind != RANGE_FINITE)
         return r.kind == RANGE_ZERO ? 0.0 : NAN;
+    int64_t X[9];
+    if (narrow_integers(x, n, &r, NARROW_DIAMETRAL, X)) {
+        i128 det = 0;
+        for (int j = 0; j < dim; j++)
+            det -= (i128)(X[2 * dim + j] - X[j]) * (X[2 * dim + j] - X[dim + j]);
+        return narrow_result(det, 2, r.lsb);
+    }
     int s = 0;
     if (fit_for_expansions(x, n, 2, &r, &s)) {
         const double *a = x, *b = x + dim, *q = x + 2 * dim;
