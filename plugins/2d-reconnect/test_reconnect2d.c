@@ -274,6 +274,54 @@ static void test_deterministic(void **state)
     nof_mesh_free(b);
 }
 
+/* A front expanding around a triangle with sharp corners (thesis Fig. 3.9, right): one
+ * new front edge is not made by the reconnection.  With `recover` it is recovered by
+ * swapping and the front goes on; without, the front stops there (an edge lost). */
+static nof_mesh *triangle_island(void)
+{
+    nof_mesh *m = nof_mesh_new(2);
+    nof_mesh_add_region(m, 1, "outside", "Silicon");
+    nof_mesh_add_region(m, 2, "island", "Oxide");
+    nof_mesh_add_boundary_info(m, 1, "iface", NOF_BK_INTERFACE);
+    nof_mesh_add_boundary_info(m, 2, "box", NOF_BK_CONTACT);
+    nof_idx sq[4] = {tu_point(m, -2, -2), tu_point(m, 2, -2), tu_point(m, 2, 2), tu_point(m, -2, 2)};
+    tu_loop(m, sq, 4, 2, 1, NOF_NONE, 4);
+    nof_idx t[3] = {tu_point(m, 0.85452822951306795, -0.11967566738606381),
+                    tu_point(m, -0.23569775963269088, 0.65798091619089405),
+                    tu_point(m, -0.40120538692918584, -0.49582728799497605)};
+    tu_loop(m, t, 3, 1, 2, 1, 2);
+    double s1[2] = {1.9, 1.9}, s2[2] = {0.0725, 0.0142};
+    nof_mesh_add_seed(m, s1, 1);
+    nof_mesh_add_seed(m, s2, 2);
+    return m;
+}
+
+static void test_recovery_by_swapping(void **state)
+{
+    (void)state;
+    const char *sizing = "{\"global\": {\"hloc\": 0.03, \"factor\": 2, \"maxlevel\": 8,"
+                         " \"hglob\": 1},"
+                         " \"interfaces\": [{\"boundary\": \"iface\", \"sides\": [\"outside\"]}]}";
+    const char *keys[] = {"front_edges_recovered", "front_edges_lost", "front_edges_locked", NULL};
+    double on[3], off[3];
+    nof_mesh *a = triangle_island(), *b = triangle_island();
+    assert_true(reconnect(a, NULL, sizing, keys, on));
+    assert_true(reconnect(b, "{\"recover\": false}", sizing, keys, off));
+    assert_true(on[0] >= 1);
+    assert_true(off[0] == 0 && off[1] >= 1);
+    /* every locked front edge is published as a front entity */
+    for (int k = 0; k < 2; k++) {
+        const nof_mesh *x = k ? b : a;
+        nof_idx fronts = 0;
+        for (nof_idx j = 0; j < x->nb; j++)
+            if (x->bflags[j] & NOF_BF_FRONT)
+                fronts++;
+        assert_true(fronts == (k ? off : on)[2]);
+    }
+    nof_mesh_free(a);
+    nof_mesh_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -282,6 +330,7 @@ int main(void)
         cmocka_unit_test(test_interface_grows_both_sides),
         cmocka_unit_test(test_after_cdt_same_result),
         cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_recovery_by_swapping),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
