@@ -481,6 +481,39 @@ static void test_cavity_query(void **state)
     free(q);
 }
 
+/* A second batch into an existing triangulation keeps the first batch's ids and gives
+ * the new points the next ids in input order; duplicates of old vertices map to them. */
+static void test_second_batch(void **state)
+{
+    (void)state;
+    double *a = random_points(500, 41), *b = random_points(700, 42);
+    memcpy(b + 2 * 100, a + 2 * 7, 2 * sizeof(double)); /* point 100 of b duplicates a[7] */
+    nof_dt2 *dt = build(a, 500);
+    nof_idx *vof = malloc(sizeof *vof * 700);
+    assert_int_equal(dt2_insert_points(dt, b, 700, vof), 0);
+    assert_int_equal(dt2_nvertices(dt), 1200);
+    assert_int_equal(vof[100], 7);
+    assert_int_equal(dt2_vertex_triangle(dt, 600), NOF_NONE);
+    for (nof_idx i = 0; i < 700; i++) {
+        if (i == 100)
+            continue;
+        assert_int_equal(vof[i], 500 + i);
+        const double *p = dt2_vertex_xy(dt, 500 + i);
+        assert_true(p[0] == b[2 * i] && p[1] == b[2 * i + 1]);
+    }
+    for (nof_idx i = 0; i < 500; i++) {
+        nof_idx t = dt2_vertex_triangle(dt, i);
+        assert_true(dt2_tri_vertex(dt, t, 0) == i || dt2_tri_vertex(dt, t, 1) == i ||
+                    dt2_tri_vertex(dt, t, 2) == i);
+    }
+    assert_consistent(dt, 1);
+    assert_empty_circles(dt);
+    free(vof);
+    dt2_destroy(dt);
+    free(a);
+    free(b);
+}
+
 static void test_determinism(void **state)
 {
     (void)state;
@@ -735,6 +768,7 @@ int main(void)
         cmocka_unit_test(test_locked_flips_and_violations),
         cmocka_unit_test(test_point_on_locked_edge),
         cmocka_unit_test(test_cavity_query),
+        cmocka_unit_test(test_second_batch),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_labels_and_export),
         cmocka_unit_test(test_import_recovers_across_box),
