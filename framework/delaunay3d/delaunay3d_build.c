@@ -187,26 +187,34 @@ static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
     dt3_bump_stamp(dt);
     const uint32_t in = dt->stamp_cur, out = in + 1;
     dt->ncav = 0;
+    dt->nbf = 0;
     if ((rc = dt3_push_cav(dt, t)))
         return rc;
     dt->stamp[t] = in;
+    /* every face of every cavity tetrahedron is classified here, so the outline is
+     * collected on the way (a tetrahedron found outside stays outside) */
     for (size_t k = 0; k < dt->ncav; k++) {
         nof_idx c = dt->cav[k];
         for (int f = 0; f < 4; f++) {
-            nof_idx n = DT3_NF(dt, c, f) >> 2;
+            nof_idx code = DT3_NF(dt, c, f), n = code >> 2;
             uint32_t s = dt->stamp[n];
-            if (s == in || s == out)
+            if (s == in)
                 continue;
-            if (dt3_conflict(dt, n, ip, p)) {
-                dt->stamp[n] = in;
-                if ((rc = dt3_push_cav(dt, n)))
-                    return rc;
-            } else
+            if (s != out) {
+                if (dt3_conflict(dt, n, ip, p)) {
+                    dt->stamp[n] = in;
+                    if ((rc = dt3_push_cav(dt, n)))
+                        return rc;
+                    continue;
+                }
                 dt->stamp[n] = out;
+            }
+            if ((rc = dt3_push_bface(dt, c, f, code)))
+                return rc;
         }
     }
     dt->nsplit = 0;
-    return dt3_fill_cavity(dt, ip, NULL);
+    return dt3_fill_cavity(dt, ip, 1, NULL);
 }
 
 static int has_constraints(nof_dt3 *dt)

@@ -271,7 +271,7 @@ int nof_dt3_cdk_insert(nof_dt3 *dt, const double *x, const nof_idx *seeds, int32
     info->cavity = (int32_t)dt->ncav;
     nof_idx created = 0;
     if (!rc)
-        rc = dt3_fill_cavity(dt, ip, &created);
+        rc = dt3_fill_cavity(dt, ip, 0, &created);
     if (rc) {
         dt->np--;
         dt->ncav = 0;

@@ -180,58 +180,6 @@ double dt3_orient_sub(const nof_dt3 *dt, nof_idx t, int f, const double *p)
     return nof_orient3d(q[0], q[1], q[2], q[3]);
 }
 
-/* Insphere of the positive finite tetrahedron v with the lifting perturbation: the point
- * with the largest caller id is lifted the most.  If that is p, p moves outside; if it is vertex
- * k, the sphere bulges towards v[k]'s side of the opposite face, so p is inside when it is
- * on that side (the sign of the orientation with p in place of v[k]); when p lies in that
- * face's plane the next largest id decides.  Returns +1 inside, -1 outside; 0 only for a
- * p equal to a vertex. */
-static int insphere_perturbed(const nof_dt3 *dt, const nof_idx *v, nof_idx ip, const double *p)
-{
-    const double *a = dt3_xyz(dt, v[0]), *b = dt3_xyz(dt, v[1]), *c = dt3_xyz(dt, v[2]),
-                 *d = dt3_xyz(dt, v[3]);
-    double s = nof_insphere(a, b, c, d, p);
-    if (s != 0)
-        return s > 0 ? 1 : -1;
-    nof_idx id[5] = {dt->ext[v[0]], dt->ext[v[1]], dt->ext[v[2]], dt->ext[v[3]], dt->ext[ip]};
-    int pos[5] = {0, 1, 2, 3, 4};
-    for (int i = 1; i < 5; i++) /* insertion sort, largest id first */
-        for (int j = i; j > 0 && id[pos[j]] > id[pos[j - 1]]; j--) {
-            int tmp = pos[j];
-            pos[j] = pos[j - 1];
-            pos[j - 1] = tmp;
-        }
-    const double *q[4] = {a, b, c, d};
-    for (int i = 0; i < 5; i++) {
-        int k = pos[i];
-        if (k == 4)
-            return -1;
-        const double *save = q[k];
-        q[k] = p;
-        double o = nof_orient3d(q[0], q[1], q[2], q[3]);
-        q[k] = save;
-        if (o != 0)
-            return o > 0 ? 1 : -1;
-    }
-    return 0;
-}
-
-/* Is p (id ip) in conflict with slot t, i.e. inside its perturbed circumsphere?  For a
- * ghost the "sphere" is the open half-space beyond its hull face; a p in the plane of
- * that face conflicts exactly when it conflicts with the finite tetrahedron behind the
- * face (both are limits of the same lifted sphere), which keeps the cavity consistent. */
-int dt3_conflict(const nof_dt3 *dt, nof_idx t, nof_idx ip, const double *p)
-{
-    int k = dt3_ghost_pos(dt, t);
-    if (k < 0)
-        return insphere_perturbed(dt, DT3_V(dt, t), ip, p) > 0;
-    double o = dt3_orient_sub(dt, t, k, p);
-    if (o != 0)
-        return o > 0;
-    nof_idx n = DT3_NF(dt, t, k) >> 2;
-    return insphere_perturbed(dt, DT3_V(dt, n), ip, p) > 0;
-}
-
 /* p, coplanar with face f of finite t, lies in the closed triangle?  Decided in the
  * coordinate projection where the triangle is not degenerate (an affine bijection of the
  * plane, so sidedness is preserved). */
@@ -326,16 +274,32 @@ static nof_idx star_neighbour(const nof_dt3 *dt, nof_idx c, int j, nof_idx ea, n
 }
 
 /* Replaces the cavity (dt->cav, all stamped stamp_cur) by the tetrahedra joining point ip
- * to its boundary faces.  Boundary faces without neighbour that contain ip (a split domain
+ * to its boundary faces (collected here, or already in dt->bf when have_outline).  Boundary faces without neighbour that contain ip (a split domain
  * boundary, CDK only) get no tetrahedron; the pieces become boundary faces.  The pieces of
  * locked faces listed in dt->split are locked.  Fails only for lack of memory, before any
  * change. */
-int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, nof_idx *created)
+int dt3_push_bface(nof_dt3 *dt, nof_idx c, int f, nof_idx out)
+{
+    if (dt->nbf == dt->bf_cap) {
+        size_t n = dt->bf_cap ? 2 * dt->bf_cap : 64;
+        if (grow_array((void **)&dt->bf, n, sizeof *dt->bf))
+            return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory (cavity)");
+        dt->bf_cap = n;
+    }
+    dt3_bface *b = &dt->bf[dt->nbf++];
+    b->c = c;
+    b->f = f;
+    b->out = out;
+    return 0;
+}
+
+int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, int have_outline, nof_idx *created)
 {
     const uint32_t in = dt->stamp_cur;
     const double *p = dt3_xyz(dt, ip);
-    dt->nbf = 0;
-    for (size_t k = 0; k < dt->ncav; k++) {
+    if (!have_outline)
+        dt->nbf = 0;
+    for (size_t k = 0; k < dt->ncav && !have_outline; k++) {
         nof_idx c = dt->cav[k];
         for (int f = 0; f < 4; f++) {
             nof_idx code = DT3_NF(dt, c, f);
@@ -343,16 +307,9 @@ int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, nof_idx *created)
                 continue;
             if (code == NOF_NONE && dt3_orient_sub(dt, c, f, p) == 0)
                 continue; /* split boundary face */
-            if (dt->nbf == dt->bf_cap) {
-                size_t n = dt->bf_cap ? 2 * dt->bf_cap : 64;
-                if (grow_array((void **)&dt->bf, n, sizeof *dt->bf))
-                    return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory (cavity)");
-                dt->bf_cap = n;
-            }
-            dt3_bface *b = &dt->bf[dt->nbf++];
-            b->c = c;
-            b->f = f;
-            b->out = code;
+            int rc = dt3_push_bface(dt, c, f, code);
+            if (rc)
+                return rc;
         }
     }
     size_t nb = dt->nbf;

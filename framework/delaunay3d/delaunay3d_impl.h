@@ -23,6 +23,7 @@
 #include <stdint.h>
 
 #include "delaunay3d/delaunay3d.h"
+#include "predicates/predicates.h"
 #include "util/error.h"
 
 #define DT3_INF NOF_NONE
@@ -95,10 +96,10 @@ nof_idx dt3_new_slot(nof_dt3 *dt);             /* capacity must have been reserv
 void dt3_free_slot(nof_dt3 *dt, nof_idx t);
 void dt3_bump_stamp(nof_dt3 *dt);
 double dt3_orient_sub(const nof_dt3 *dt, nof_idx t, int f, const double *p);
-int dt3_conflict(const nof_dt3 *dt, nof_idx t, nof_idx ip, const double *p);
 int dt3_point_in_face(const nof_dt3 *dt, nof_idx t, int f, const double *p);
 int dt3_push_cav(nof_dt3 *dt, nof_idx t);
-int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, nof_idx *created);
+int dt3_push_bface(nof_dt3 *dt, nof_idx c, int f, nof_idx out);
+int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, int have_outline, nof_idx *created);
 int dt3_walk(nof_dt3 *dt, const double *p, nof_idx *tet);
 void dt3_link_faces(nof_dt3 *dt, const nof_idx *newt, int nnew, const nof_idx (*okey)[3],
                     const nof_idx *oout, const uint32_t *olock, int nout);
@@ -110,6 +111,60 @@ void dt3_set_vtet(nof_dt3 *dt, nof_idx t);
  * page faults on the random accesses of the kernel). */
 void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes);
 void dt3_big_free(void *p);
+
+/* ---- the perturbed conflict test, inline: it is the inner loop of every insertion ---- */
+
+/* Insphere of the positive finite tetrahedron v with the lifting perturbation: the point
+ * with the largest caller id is lifted the most.  If that is p, p moves outside; if it is vertex
+ * k, the sphere bulges towards v[k]'s side of the opposite face, so p is inside when it is
+ * on that side (the sign of the orientation with p in place of v[k]); when p lies in that
+ * face's plane the next largest id decides.  Returns +1 inside, -1 outside; 0 only for a
+ * p equal to a vertex. */
+static inline int insphere_perturbed(const nof_dt3 *dt, const nof_idx *v, nof_idx ip, const double *p)
+{
+    const double *a = dt3_xyz(dt, v[0]), *b = dt3_xyz(dt, v[1]), *c = dt3_xyz(dt, v[2]),
+                 *d = dt3_xyz(dt, v[3]);
+    double s = nof_insphere(a, b, c, d, p);
+    if (s != 0)
+        return s > 0 ? 1 : -1;
+    nof_idx id[5] = {dt->ext[v[0]], dt->ext[v[1]], dt->ext[v[2]], dt->ext[v[3]], dt->ext[ip]};
+    int pos[5] = {0, 1, 2, 3, 4};
+    for (int i = 1; i < 5; i++) /* insertion sort, largest id first */
+        for (int j = i; j > 0 && id[pos[j]] > id[pos[j - 1]]; j--) {
+            int tmp = pos[j];
+            pos[j] = pos[j - 1];
+            pos[j - 1] = tmp;
+        }
+    const double *q[4] = {a, b, c, d};
+    for (int i = 0; i < 5; i++) {
+        int k = pos[i];
+        if (k == 4)
+            return -1;
+        const double *save = q[k];
+        q[k] = p;
+        double o = nof_orient3d(q[0], q[1], q[2], q[3]);
+        q[k] = save;
+        if (o != 0)
+            return o > 0 ? 1 : -1;
+    }
+    return 0;
+}
+
+/* Is p (id ip) in conflict with slot t, i.e. inside its perturbed circumsphere?  For a
+ * ghost the "sphere" is the open half-space beyond its hull face; a p in the plane of
+ * that face conflicts exactly when it conflicts with the finite tetrahedron behind the
+ * face (both are limits of the same lifted sphere), which keeps the cavity consistent. */
+static inline int dt3_conflict(const nof_dt3 *dt, nof_idx t, nof_idx ip, const double *p)
+{
+    int k = dt3_ghost_pos(dt, t);
+    if (k < 0)
+        return insphere_perturbed(dt, DT3_V(dt, t), ip, p) > 0;
+    double o = dt3_orient_sub(dt, t, k, p);
+    if (o != 0)
+        return o > 0;
+    nof_idx n = DT3_NF(dt, t, k) >> 2;
+    return insphere_perturbed(dt, DT3_V(dt, n), ip, p) > 0;
+}
 
 /* ---- delaunay3d_order.c ---- */
 /* BRIO order of n points: rounds of doubling size, each sorted along a Hilbert curve. */
