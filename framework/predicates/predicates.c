@@ -19,7 +19,8 @@
  * go straight to stage D, which is faster there than long tail expansions (measured);
  * incircle and insphere also prefer D when the integers fit in one limb.
  * Stage N (narrow integers) comes first on the exact path: when the coordinates span few
- * bits, the determinant is evaluated in 128-bit integers.
+ * bits, the determinant is evaluated in 128-bit integers (for incircle and orient3d up to
+ * a 60-bit span with a 256-bit accumulator).
  * Stage D (integers): all coordinates as integers in units of 2^lsb, any finite input.
  * in_equatorial (degree 6, rarely hot) goes from the filter straight to stage D.
  */
@@ -163,6 +164,63 @@ static int narrow_integers(const double *x, int n, const coord_range *r, int max
 static double narrow_result(i128 det, int degree, int lsb)
 {
     return pred_ldexp_keep_sign((double)det, (long)degree * lsb);
+}
+
+/* Up to 62-bit spreads, incircle and orient3d still fit in 256 bits: minors and lifts in
+ * i128, their products in a 256-bit two's complement accumulator. */
+#define WIDE_SPREAD 60 /* B <= 62: minors, lifts < 2^125; incircle < 2^252 */
+
+typedef struct wide256 {
+    uint64_t w[4]; /* two's complement, least significant word first */
+} wide256;
+
+__extension__ typedef unsigned __int128 u128;
+
+/* acc += a * b for |a|, |b| < 2^127 with |a*b| < 2^254. */
+static void wide_addmul(wide256 *acc, i128 a, i128 b)
+{
+    int neg = (a < 0) != (b < 0);
+    u128 ua = a < 0 ? -(u128)a : (u128)a, ub = b < 0 ? -(u128)b : (u128)b;
+    uint64_t a0 = (uint64_t)ua, a1 = (uint64_t)(ua >> 64);
+    uint64_t b0 = (uint64_t)ub, b1 = (uint64_t)(ub >> 64);
+    u128 p00 = (u128)a0 * b0, p01 = (u128)a0 * b1, p10 = (u128)a1 * b0, p11 = (u128)a1 * b1;
+    uint64_t m[4];
+    u128 t = (u128)(uint64_t)(p00 >> 64) + (uint64_t)p01 + (uint64_t)p10;
+    m[0] = (uint64_t)p00;
+    m[1] = (uint64_t)t;
+    t = (t >> 64) + (uint64_t)(p01 >> 64) + (uint64_t)(p10 >> 64) + (uint64_t)p11;
+    m[2] = (uint64_t)t;
+    m[3] = (uint64_t)(t >> 64) + (uint64_t)(p11 >> 64);
+    if (neg) { /* two's complement of the magnitude */
+        uint64_t carry = 1;
+        for (int k = 0; k < 4; k++) {
+            m[k] = ~m[k] + carry;
+            carry = carry && m[k] == 0;
+        }
+    }
+    uint64_t carry = 0;
+    for (int k = 0; k < 4; k++) {
+        u128 sum = (u128)acc->w[k] + m[k] + carry;
+        acc->w[k] = (uint64_t)sum;
+        carry = (uint64_t)(sum >> 64);
+    }
+}
+
+/* The sign of acc times about its magnitude, times 2^exp2. */
+static double wide_result(const wide256 *acc, long exp2)
+{
+    int neg = (int64_t)acc->w[3] < 0;
+    uint64_t m[4];
+    uint64_t carry = 1;
+    for (int k = 0; k < 4; k++) { /* magnitude */
+        m[k] = neg ? ~acc->w[k] + carry : acc->w[k];
+        if (neg)
+            carry = carry && m[k] == 0;
+    }
+    double v = 0.0;
+    for (int k = 3; k >= 0; k--)
+        v = v * 0x1p64 + (double)m[k];
+    return pred_ldexp_keep_sign(neg ? -v : v, exp2);
 }
 
 /* r = a*b - c*d */
@@ -376,6 +434,15 @@ static double incircle_exact(const double *pa, const double *pb, const double *p
         i128 clift = (i128)cdx * cdx + (i128)cdy * cdy;
         return narrow_result(alift * bc + blift * ca + clift * ab, 4, r.lsb);
     }
+    if (narrow_integers(x, 8, &r, WIDE_SPREAD, X)) {
+        int64_t adx = X[0] - X[6], ady = X[1] - X[7], bdx = X[2] - X[6], bdy = X[3] - X[7];
+        int64_t cdx = X[4] - X[6], cdy = X[5] - X[7];
+        wide256 acc = {{0, 0, 0, 0}};
+        wide_addmul(&acc, (i128)adx * adx + (i128)ady * ady, (i128)bdx * cdy - (i128)cdx * bdy);
+        wide_addmul(&acc, (i128)bdx * bdx + (i128)bdy * bdy, (i128)cdx * ady - (i128)adx * cdy);
+        wide_addmul(&acc, (i128)cdx * cdx + (i128)cdy * cdy, (i128)adx * bdy - (i128)bdx * ady);
+        return wide_result(&acc, 4L * r.lsb);
+    }
     int s = 0;
     if (fit_for_expansions(x, 8, 4, &r, &s)) {
         const double *a = x, *b = x + 2, *c = x + 4, *d = x + 6;
@@ -468,6 +535,16 @@ static double orient3d_exact(const double *pa, const double *pb, const double *p
         i128 ca = (i128)v[6] * v[1] - (i128)v[0] * v[7];
         i128 ab = (i128)v[0] * v[4] - (i128)v[3] * v[1];
         return narrow_result(v[2] * bc + v[5] * ca + v[8] * ab, 3, r.lsb);
+    }
+    if (narrow_integers(x, 12, &r, WIDE_SPREAD, X)) {
+        int64_t v[9];
+        for (int i = 0; i < 9; i++)
+            v[i] = X[i] - X[9 + i % 3];
+        wide256 acc = {{0, 0, 0, 0}};
+        wide_addmul(&acc, v[2], (i128)v[3] * v[7] - (i128)v[6] * v[4]);
+        wide_addmul(&acc, v[5], (i128)v[6] * v[1] - (i128)v[0] * v[7]);
+        wide_addmul(&acc, v[8], (i128)v[0] * v[4] - (i128)v[3] * v[1]);
+        return wide_result(&acc, 3L * r.lsb);
     }
     int s = 0;
     if (fit_for_expansions(x, 12, 3, &r, &s)) {
