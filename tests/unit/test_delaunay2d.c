@@ -514,6 +514,60 @@ static void test_second_batch(void **state)
     free(b);
 }
 
+/* A random mix of every modifying operation keeps the structure consistent; after
+ * make_delaunay every unlocked edge is locally Delaunay again. */
+static void test_random_operations(void **state)
+{
+    (void)state;
+    int n = 200;
+    double *xy = random_points(n, 77);
+    for (int i = 0; i < 2 * n; i++)
+        xy[i] = floor(xy[i] * 64) / 64; /* a lattice: collinear and cocircular points */
+    nof_dt2 *dt = dt2_create();
+    assert_int_equal(dt2_insert_points(dt, xy, n, NULL), 0);
+    rng_state = 5;
+    for (int op = 0; op < 400; op++) {
+        int kind = (int)(urand() * 6);
+        nof_idx nv = dt2_nvertices(dt), nt = dt2_ntriangles(dt);
+        nof_idx a = (nof_idx)(urand() * nv), b = (nof_idx)(urand() * nv);
+        nof_idx h = (nof_idx)(urand() * 3 * nt);
+        if (kind == 0) {
+            double p[2] = {floor(urand() * 128) / 128, floor(urand() * 128) / 128};
+            assert_int_equal(dt2_insert(dt, p, NOF_NONE, NULL), 0);
+        } else if (kind == 1 && a != b && dt2_vertex_triangle(dt, a) >= 0 &&
+                   dt2_vertex_triangle(dt, b) >= 0) {
+            int rc = dt2_insert_segment(dt, a, b, op);
+            assert_true(rc == 0 || rc == NOF_EGEOM);
+        } else if (kind == 2) {
+            int rc = dt2_flip(dt, h);
+            assert_true(rc == 0 || rc == NOF_EINVAL);
+        } else if (kind == 3 && !dt2_is_infinite(dt, h / 3)) {
+            nof_idx u = dt2_tri_vertex(dt, h / 3, (int)(h % 3 + 1) % 3);
+            nof_idx w = dt2_tri_vertex(dt, h / 3, (int)(h % 3 + 2) % 3);
+            if (dt2_edge_locked(dt, h, NULL, NULL))
+                assert_int_equal(dt2_unlock_edge(dt, u, w), 0);
+            else
+                assert_int_equal(dt2_lock_edge(dt, u, w, op), 0);
+        } else if (kind == 4) {
+            assert_int_equal(dt2_make_delaunay(dt, NULL), 0);
+            assert_consistent(dt, 1);
+        } else if (kind == 5 && !dt2_is_infinite(dt, h / 3)) {
+            /* a point on the edge: its midpoint (exact on the lattice) */
+            const double *u = dt2_vertex_xy(dt, dt2_tri_vertex(dt, h / 3, (int)(h % 3 + 1) % 3));
+            const double *w = dt2_vertex_xy(dt, dt2_tri_vertex(dt, h / 3, (int)(h % 3 + 2) % 3));
+            double p[2] = {0.5 * (u[0] + w[0]), 0.5 * (u[1] + w[1])};
+            nof_dt2_insert_info info;
+            assert_int_equal(dt2_insert(dt, p, h / 3, &info), 0);
+            assert_true(info.where == NOF_DT2_ON_EDGE || info.where == NOF_DT2_ON_VERTEX);
+        }
+        assert_consistent(dt, 0);
+    }
+    assert_int_equal(dt2_make_delaunay(dt, NULL), 0);
+    assert_consistent(dt, 1);
+    dt2_destroy(dt);
+    free(xy);
+}
+
 static void test_determinism(void **state)
 {
     (void)state;
@@ -769,6 +823,7 @@ int main(void)
         cmocka_unit_test(test_point_on_locked_edge),
         cmocka_unit_test(test_cavity_query),
         cmocka_unit_test(test_second_batch),
+        cmocka_unit_test(test_random_operations),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_labels_and_export),
         cmocka_unit_test(test_import_recovers_across_box),
