@@ -517,18 +517,12 @@ typedef struct region_stats {
     double max_angle, max_angle_off_corners;
 } region_stats;
 
-static double largest_angle(const double *const p[3], const double l[3])
+/* The angle (degrees) opposite edge j, the longest, of squared edge lengths l. */
+static double largest_angle(const double l[3], int j)
 {
-    double best = 0;
-    for (int j = 0; j < 3; j++) {
-        const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-        double c = (l[j1] + l[j2] - l[j]) / (2 * sqrt(l[j1] * l[j2]));
-        double a = acos(fmax(-1.0, fmin(1.0, c))) * 180 / M_PI;
-        if (a > best)
-            best = a;
-    }
-    (void)p;
-    return best;
+    const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+    const double c = (l[j1] + l[j2] - l[j]) / (2 * sqrt(l[j1] * l[j2]));
+    return acos(fmax(-1.0, fmin(1.0, c))) * 180 / M_PI;
 }
 
 static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
@@ -561,7 +555,7 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
         const int obtuse = r->h->pred->in_diametral(2, p[(jmax + 1) % 3], p[(jmax + 2) % 3], p[jmax]) > 0;
         s->obtuse += obtuse;
         s->obtuse_layers += obtuse && layered;
-        const double a = largest_angle(p, l);
+        const double a = largest_angle(l, jmax);
         s->max_angle = fmax(s->max_angle, a);
         if (!corner)
             s->max_angle_off_corners = fmax(s->max_angle_off_corners, a);
