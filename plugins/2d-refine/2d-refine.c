@@ -56,10 +56,11 @@ static const nof_param_decl refine_params[] = {
                                    "longest edge exceeds this multiple of its shortest; "
                                    "near-isotropic layer triangles (corner fans, the last "
                                    "layers) are refined like the rest"},
-    [P_MAX_ITERATIONS] = {"max_iterations", NOF_PT_INT, "", .def = 2000000, .min = 1,
+    [P_MAX_ITERATIONS] = {"max_iterations", NOF_PT_INT, "", .def = 0, .min = 0,
                           .max = 2000000000,
                           .doc = "when a region's maxangle is below 120 degrees (termination "
-                                 "not guaranteed): stop after this many destroyed edges"},
+                                 "not guaranteed): stop after this many destroyed edges "
+                                 "(0: 10 per input point + 10000, which grows with the mesh)"},
     [P_MAX_POINTS] = {"max_points", NOF_PT_INT, "", .def = 50000000, .min = 3, .max = 2000000000,
                       .doc = "point budget: refinement stops (with a warning) at this many "
                              "points in total"},
@@ -641,6 +642,8 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     r.layer_aniso2 = h->param_real(st, P_LAYER_ANISOTROPY) * h->param_real(st, P_LAYER_ANISOTROPY);
     r.max_degree = h->param_int(st, P_MAX_DEGREE);
     r.max_iterations = h->param_int(st, P_MAX_ITERATIONS);
+    if (r.max_iterations == 0)
+        r.max_iterations = 10 * (int64_t)m->np + 10000;
     r.max_points = h->param_int(st, P_MAX_POINTS);
     if (r.max_points < m->np)
         return h->fail(st, NOF_EINVAL, "2d-refine: max_points = %lld is below the %d points "

@@ -101,9 +101,6 @@ def sc(d):
     return {k: (v / s if k in ("hloc", "hglob", "maxedgelength") else v) for k, v in d.items()}
 p["sizing"] = {"global": sc(sg["global"]), "interfaces": [sc(i) for i in sg["interfaces"]],
                "regions": [sc(r) for r in sg["regions"]]}
-for st in p["stages"]:  # the budgets must not cut the large runs short
-    if st["plugin"] == "2d-refine":
-        st.setdefault("params", {})["max_iterations"] = 50000000
 p.pop("outputs", None)
 json.dump(p, open(sys.argv[4], "w"), indent=1)
 EOF
