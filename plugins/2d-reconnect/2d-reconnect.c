@@ -9,7 +9,7 @@
 
 #include "reconnect2d_grow.h"
 
-enum { P_ISOTROPY, P_PROXIMITY, P_RECOVER, P_SLIDE };
+enum { P_ISOTROPY, P_PROXIMITY, P_SLACK, P_RECOVER, P_SLIDE };
 
 static const nof_param_decl params[] = {
     [P_ISOTROPY] = {"isotropy", NOF_PT_REAL, "", .def = 1.5, .min = 0.01, .max = 1e6,
@@ -18,6 +18,10 @@ static const nof_param_decl params[] = {
     [P_PROXIMITY] = {"proximity", NOF_PT_REAL, "", .def = 0.5, .min = 0, .max = 10,
                      .doc = "a point closer than this fraction of its layer thickness to a vertex "
                             "or locked edge around it (its cavity) is rejected (0: off)"},
+    [P_SLACK] = {"delaunay_slack", NOF_PT_REAL, "", .def = 0.1, .min = 0, .max = 10,
+                 .doc = "a point is rejected for making a locked front edge non-Delaunay only when "
+                        "the edge's opposite vertex lies deeper than this fraction of the layer "
+                        "thickness inside the new circle (0: any violation)"},
     [P_RECOVER] = {"recover", NOF_PT_BOOL, "", .def = 1,
                    .doc = "recover a new front edge by swapping when the reconnection did not "
                           "make it (else the front stops there)"},
@@ -30,6 +34,7 @@ static int reconnect_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     reconnect2d_options opt;
     opt.isotropy = h->param_real(st, P_ISOTROPY);
     opt.proximity = h->param_real(st, P_PROXIMITY);
+    opt.slack = h->param_real(st, P_SLACK);
     opt.recover = h->param_bool(st, P_RECOVER);
     opt.slide = h->param_bool(st, P_SLIDE);
     reconnect2d_figures f;

@@ -71,6 +71,7 @@ typedef struct rc_img {
     double x[2], sum[2];  /* position (of the cluster, at a root) */
     int32_t count, uf;    /* union-find of collapsed images */
     nof_idx origin;       /* the front node it grows from (its parent) */
+    nof_idx base[2];      /* the far ends of the front edges at origin (its base), or NONE */
     int32_t region;
     double h;             /* thickness of the layer it tops (for the proximity test) */
     nof_idx wall_a, wall_b; /* the wall edge the point lies exactly on, else NOF_NONE */
@@ -300,6 +301,7 @@ static int new_img(rg *g, const double *x, nof_idx origin, int32_t region, doubl
     im->count = 1;
     im->uf = g->nimg;
     im->origin = origin;
+    im->base[0] = im->base[1] = NOF_NONE;
     im->region = region;
     im->h = h;
     im->wall_a = im->wall_b = NOF_NONE;
@@ -426,6 +428,7 @@ static int chain_end_image(rg *g, int32_t ei, int at_start, int32_t *out)
         if (new_img(g, exist != NOF_NONE ? vxy(g, exist) : x, p, e->region, g->eh[ei], out))
             return NOF_ENOMEM;
         rc_img *im = &g->img[*out];
+        im->base[0] = at_start ? e->b : e->a;
         if (exist != NOF_NONE) {
             im->status = IMG_IN; /* an existing wall vertex: nothing to insert */
             im->vertex = exist;
@@ -440,7 +443,10 @@ static int chain_end_image(rg *g, int32_t ei, int at_start, int32_t *out)
         noffset2d_node_images(g->pr, NULL, vxy(g, e->a), vxy(g, e->b), 0, g->eh[ei], 0, img);
     else
         noffset2d_node_images(g->pr, vxy(g, e->a), vxy(g, e->b), NULL, g->eh[ei], 0, 0, img);
-    return new_img(g, img[0], p, e->region, g->eh[ei], out);
+    int rc = new_img(g, img[0], p, e->region, g->eh[ei], out);
+    if (!rc)
+        g->img[*out].base[0] = at_start ? e->b : e->a;
+    return rc;
 }
 
 /* ---------------------------------------------------------------- insertion */
@@ -452,6 +458,24 @@ static int reject(rg *g, int32_t *counter, const char *why, const rc_img *im)
     g->h->log(g->st, NOF_LOG_DEBUG, "2d-reconnect: point (%.9g, %.9g) from %d rejected: %s",
               im->x[0], im->x[1], (int)im->origin, why);
     return 0;
+}
+
+/* How deep d lies inside the circle through a, b, c (floating point, for the slack of the
+ * Delaunay rule only; the exact incircle sign has decided that it is inside). */
+static double intrusion(const double *a, const double *b, const double *c, const double *d)
+{
+    double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
+    double den = 2 * (bx * cy - by * cx);
+    if (den == 0)
+        return HUGE_VAL;
+    double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+    double ux = (cy * b2 - by * c2) / den, uy = (bx * c2 - cx * b2) / den;
+    return hypot(ux, uy) - hypot(d[0] - a[0] - ux, d[1] - a[1] - uy);
+}
+
+static int own_base(const rc_img *im, nof_idx v)
+{
+    return v == im->origin || v == im->base[0] || v == im->base[1];
 }
 
 static double point_segment_distance(const double *q, const double *a, const double *b)
@@ -519,10 +543,10 @@ static int insert_image(rg *g, int32_t k, int32_t layer)
         const double *xa = vxy(g, a), *xb = vxy(g, b);
         if (delta > 0 && point_segment_distance(p, xa, xb) < delta)
             return reject(g, &g->fig->rej_proximity, "close to a locked edge", im);
-        /* a boundary the layers grow from on this side carries them: images over it
-         * are expected (at corners they lean over it); 2d-bmcdt restores its diametral
-         * circle afterwards, as in the 2d-noffset flow */
-        if (tag >= 0 && tag < g->nb0 && g->grows[2 * tag + side])
+        /* the boundary edges the point's own base lies on carry its layer: images over
+         * them are expected (at corners they lean over them), and 2d-bmcdt restores
+         * their diametral circles afterwards, as in the 2d-noffset flow */
+        if (tag >= 0 && tag < g->nb0 && g->grows[2 * tag + side] && (own_base(im, a) || own_base(im, b)))
             continue;
         if (tag < 0) {
             /* after the insertion the rim edge a->b has the triangle (a, b, p) on this
@@ -531,7 +555,8 @@ static int insert_image(rg *g, int32_t k, int32_t layer)
             if (n < 0 || kk->is_infinite(g->dt, n / 3))
                 continue;
             nof_idx c = kk->tri_vertex(g->dt, n / 3, (int)(n % 3));
-            if (c >= 0 && g->pr->incircle(xa, xb, p, vxy(g, c)) > 0)
+            if (c >= 0 && g->pr->incircle(xa, xb, p, vxy(g, c)) > 0 &&
+                intrusion(xa, xb, p, vxy(g, c)) > g->opt->slack * im->h)
                 return reject(g, &g->fig->rej_delaunay, "a locked front edge would not be Delaunay", im);
         } else if (g->pr->in_diametral(2, xa, xb, p) > 0) {
             return reject(g, &g->fig->rej_diametral, "in the diametral circle of a boundary edge", im);
@@ -817,6 +842,7 @@ static int top_chain(rg *g, int32_t A, int32_t B, double maxedge, int32_t *top, 
         double x[2] = {pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1])};
         if (new_img(g, x, t < 0.5 ? oa : ob, region, h, &top[i]))
             return -1;
+        g->img[top[i]].base[0] = t < 0.5 ? ob : oa;
     }
     if (pieces > 1)
         g->fig->split_edges++;
@@ -869,14 +895,20 @@ static int grow_layer(rg *g, int32_t *grown)
             if (new_img(g, img[0], e->a, e->region, 0.5 * (g->eh[f] + g->eh[ei]), &k0))
                 return NOF_ENOMEM;
             g->ib[f] = g->ia[ei] = k0;
+            g->img[k0].base[0] = fe->a;
+            g->img[k0].base[1] = e->b;
             if (n >= 2) {
                 if (new_img(g, img[n - 1], e->a, e->region, g->eh[ei], &kn))
                     return NOF_ENOMEM;
                 g->ia[ei] = kn;
+                g->img[kn].base[0] = fe->a;
+                g->img[kn].base[1] = e->b;
                 g->corner[ei] = CORNER_PLAIN;
                 if (n == 3) {
                     if (new_img(g, img[1], e->a, e->region, 0.5 * (g->eh[f] + g->eh[ei]), &kmid))
                         return NOF_ENOMEM;
+                    g->img[kmid].base[0] = fe->a;
+                    g->img[kmid].base[1] = e->b;
                     g->corner[ei] = kmid;
                 }
             }

@@ -10,6 +10,8 @@ typedef struct reconnect2d_options {
     double isotropy; /* a front edge stops when thickness >= isotropy * edge length */
     double proximity;/* reject a point closer than this fraction of its layer thickness
                       * to a vertex of its cavity or a locked edge on the cavity's rim */
+    double slack;    /* a locked front edge counts as made non-Delaunay when the apex lies
+                      * deeper than slack * thickness inside the new circle */
     int recover;     /* recover a new front edge by swapping when it is not an edge */
     int slide;       /* chain ends next to a wall move along the wall */
 } reconnect2d_options;
