@@ -195,6 +195,11 @@ static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
      * collected on the way (a tetrahedron found outside stays outside) */
     for (size_t k = 0; k < dt->ncav; k++) {
         nof_idx c = dt->cav[k];
+        /* the four neighbours' records are fetched together: their cache misses overlap */
+        for (int f = 0; f < 4; f++) {
+            __builtin_prefetch(DT3_V(dt, DT3_NF(dt, c, f) >> 2));
+            __builtin_prefetch(&dt->stamp[DT3_NF(dt, c, f) >> 2]);
+        }
         for (int f = 0; f < 4; f++) {
             nof_idx code = DT3_NF(dt, c, f), n = code >> 2;
             uint32_t s = dt->stamp[n];

@@ -7,7 +7,7 @@
 
 #include "delaunay3d/delaunay3d_impl.h"
 
-#define HILBERT_BITS 21 /* per axis: 63-bit keys */
+#define HILBERT_BITS 16 /* per axis: 48-bit keys, 65536 cells an axis (ample for ordering) */
 
 typedef struct keyed {
     uint64_t key;
@@ -64,7 +64,7 @@ static int radix_sort(keyed *a, size_t n)
         return NOF_ENOMEM;
     size_t count[2048];
     keyed *src = a, *dst = tmp;
-    for (int shift = 0; shift < 63; shift += 11) {
+    for (int shift = 0; shift < 3 * HILBERT_BITS; shift += 11) {
         memset(count, 0, sizeof count);
         for (size_t i = 0; i < n; i++)
             count[(src[i].key >> shift) & 2047u]++;
