@@ -19,8 +19,8 @@
  * go straight to stage D, which is faster there than long tail expansions (measured);
  * incircle and insphere also prefer D when the integers fit in one limb.
  * Stage N (narrow integers) comes first on the exact path: when the coordinates span few
- * bits, the determinant is evaluated in 128-bit integers (for incircle and orient3d up to
- * a 60-bit span with a 256-bit accumulator).
+ * bits, the determinant is evaluated in 128-bit integers (for incircle, orient3d and
+ * insphere up to a 60-bit span with a 320-bit accumulator).
  * Stage D (integers): all coordinates as integers in units of 2^lsb, any finite input.
  * in_equatorial (degree 6, rarely hot) goes from the filter straight to stage D.
  */
@@ -166,59 +166,89 @@ static double narrow_result(i128 det, int degree, int lsb)
     return pred_ldexp_keep_sign((double)det, (long)degree * lsb);
 }
 
-/* Up to 62-bit spreads, incircle and orient3d still fit in 256 bits: minors and lifts in
- * i128, their products in a 256-bit two's complement accumulator. */
-#define WIDE_SPREAD 60 /* B <= 62: minors, lifts < 2^125; incircle < 2^252 */
+/* Up to 60-bit spans, incircle, orient3d and insphere still fit in 320 bits: minors and
+ * lifts in i128, the products in a 320-bit two's complement accumulator. */
+#define WIDE_SPREAD 60 /* B <= 62: minors < 2^125, lifts < 2^126, insphere < 2^317 */
+#define WIDE_WORDS 5
 
-typedef struct wide256 {
-    uint64_t w[4]; /* two's complement, least significant word first */
-} wide256;
+typedef struct wide_acc {
+    uint64_t w[WIDE_WORDS]; /* two's complement, least significant word first */
+} wide_acc;
 
 __extension__ typedef unsigned __int128 u128;
 
-/* acc += a * b for |a|, |b| < 2^127 with |a*b| < 2^254. */
-static void wide_addmul(wide256 *acc, i128 a, i128 b)
+static u128 magnitude(i128 a)
 {
-    int neg = (a < 0) != (b < 0);
-    u128 ua = a < 0 ? -(u128)a : (u128)a, ub = b < 0 ? -(u128)b : (u128)b;
-    uint64_t a0 = (uint64_t)ua, a1 = (uint64_t)(ua >> 64);
-    uint64_t b0 = (uint64_t)ub, b1 = (uint64_t)(ub >> 64);
-    u128 p00 = (u128)a0 * b0, p01 = (u128)a0 * b1, p10 = (u128)a1 * b0, p11 = (u128)a1 * b1;
-    uint64_t m[4];
-    u128 t = (u128)(uint64_t)(p00 >> 64) + (uint64_t)p01 + (uint64_t)p10;
-    m[0] = (uint64_t)p00;
-    m[1] = (uint64_t)t;
-    t = (t >> 64) + (uint64_t)(p01 >> 64) + (uint64_t)(p10 >> 64) + (uint64_t)p11;
-    m[2] = (uint64_t)t;
-    m[3] = (uint64_t)(t >> 64) + (uint64_t)(p11 >> 64);
+    return a < 0 ? -(u128)a : (u128)a;
+}
+
+/* acc += (neg ? -1 : 1) * m, for a magnitude m of WIDE_WORDS words below 2^318. */
+static void wide_add(wide_acc *acc, uint64_t *m, int neg)
+{
     if (neg) { /* two's complement of the magnitude */
         uint64_t carry = 1;
-        for (int k = 0; k < 4; k++) {
+        for (int k = 0; k < WIDE_WORDS; k++) {
             m[k] = ~m[k] + carry;
             carry = carry && m[k] == 0;
         }
     }
     uint64_t carry = 0;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < WIDE_WORDS; k++) {
         u128 sum = (u128)acc->w[k] + m[k] + carry;
         acc->w[k] = (uint64_t)sum;
         carry = (uint64_t)(sum >> 64);
     }
 }
 
-/* The sign of acc times about its magnitude, times 2^exp2. */
-static double wide_result(const wide256 *acc, long exp2)
+/* m = |a| * |b| (four words, the fifth 0) for |a|, |b| < 2^127. */
+static void wide_product(uint64_t *m, u128 ua, u128 ub)
 {
-    int neg = (int64_t)acc->w[3] < 0;
-    uint64_t m[4];
-    uint64_t carry = 1;
-    for (int k = 0; k < 4; k++) { /* magnitude */
+    uint64_t a0 = (uint64_t)ua, a1 = (uint64_t)(ua >> 64);
+    uint64_t b0 = (uint64_t)ub, b1 = (uint64_t)(ub >> 64);
+    u128 p00 = (u128)a0 * b0, p01 = (u128)a0 * b1, p10 = (u128)a1 * b0, p11 = (u128)a1 * b1;
+    u128 t = (u128)(uint64_t)(p00 >> 64) + (uint64_t)p01 + (uint64_t)p10;
+    m[0] = (uint64_t)p00;
+    m[1] = (uint64_t)t;
+    t = (t >> 64) + (uint64_t)(p01 >> 64) + (uint64_t)(p10 >> 64) + (uint64_t)p11;
+    m[2] = (uint64_t)t;
+    m[3] = (uint64_t)(t >> 64) + (uint64_t)(p11 >> 64);
+    m[4] = 0;
+}
+
+/* acc += a * b */
+static void wide_addmul(wide_acc *acc, i128 a, i128 b)
+{
+    uint64_t m[WIDE_WORDS];
+    wide_product(m, magnitude(a), magnitude(b));
+    wide_add(acc, m, (a < 0) != (b < 0));
+}
+
+/* acc += a * b * c */
+static void wide_addmul3(wide_acc *acc, i128 a, i128 b, int64_t c)
+{
+    uint64_t m[WIDE_WORDS];
+    wide_product(m, magnitude(a), magnitude(b));
+    uint64_t uc = c < 0 ? -(uint64_t)c : (uint64_t)c, carry = 0;
+    for (int k = 0; k < WIDE_WORDS; k++) {
+        u128 t = (u128)m[k] * uc + carry;
+        m[k] = (uint64_t)t;
+        carry = (uint64_t)(t >> 64);
+    }
+    wide_add(acc, m, ((a < 0) != (b < 0)) != (c < 0));
+}
+
+/* The sign of acc times about its magnitude, times 2^exp2. */
+static double wide_result(const wide_acc *acc, long exp2)
+{
+    int neg = (int64_t)acc->w[WIDE_WORDS - 1] < 0;
+    uint64_t m[WIDE_WORDS], carry = 1;
+    for (int k = 0; k < WIDE_WORDS; k++) { /* magnitude */
         m[k] = neg ? ~acc->w[k] + carry : acc->w[k];
         if (neg)
             carry = carry && m[k] == 0;
     }
     double v = 0.0;
-    for (int k = 3; k >= 0; k--)
+    for (int k = WIDE_WORDS - 1; k >= 0; k--)
         v = v * 0x1p64 + (double)m[k];
     return pred_ldexp_keep_sign(neg ? -v : v, exp2);
 }
@@ -437,7 +467,7 @@ static double incircle_exact(const double *pa, const double *pb, const double *p
     if (narrow_integers(x, 8, &r, WIDE_SPREAD, X)) {
         int64_t adx = X[0] - X[6], ady = X[1] - X[7], bdx = X[2] - X[6], bdy = X[3] - X[7];
         int64_t cdx = X[4] - X[6], cdy = X[5] - X[7];
-        wide256 acc = {{0, 0, 0, 0}};
+        wide_acc acc = {{0, 0, 0, 0, 0}};
         wide_addmul(&acc, (i128)adx * adx + (i128)ady * ady, (i128)bdx * cdy - (i128)cdx * bdy);
         wide_addmul(&acc, (i128)bdx * bdx + (i128)bdy * bdy, (i128)cdx * ady - (i128)adx * cdy);
         wide_addmul(&acc, (i128)cdx * cdx + (i128)cdy * cdy, (i128)adx * bdy - (i128)bdx * ady);
@@ -540,7 +570,7 @@ static double orient3d_exact(const double *pa, const double *pb, const double *p
         int64_t v[9];
         for (int i = 0; i < 9; i++)
             v[i] = X[i] - X[9 + i % 3];
-        wide256 acc = {{0, 0, 0, 0}};
+        wide_acc acc = {{0, 0, 0, 0, 0}};
         wide_addmul(&acc, v[2], (i128)v[3] * v[7] - (i128)v[6] * v[4]);
         wide_addmul(&acc, v[5], (i128)v[6] * v[1] - (i128)v[0] * v[7]);
         wide_addmul(&acc, v[8], (i128)v[0] * v[4] - (i128)v[3] * v[1]);
@@ -700,6 +730,30 @@ static double insphere_exact(const double *pa, const double *pb, const double *p
         i128 bcd = v[1][2] * m[2][3] - v[2][2] * m[1][3] + v[3][2] * m[1][2];
         i128 det = (lift[3] * abc - lift[2] * abd) + (lift[1] * acd - lift[0] * bcd);
         return narrow_result(det, 5, r.lsb);
+    }
+    if (narrow_integers(x, 15, &r, WIDE_SPREAD, X)) {
+        int64_t v[4][3];
+        for (int k = 0; k < 4; k++)
+            for (int j = 0; j < 3; j++)
+                v[k][j] = X[3 * k + j] - X[12 + j];
+        i128 m[4][4], lift[4];
+        for (int i = 0; i < 4; i++) {
+            for (int k = 0; k < 4; k++)
+                m[i][k] = (i128)v[i][0] * v[k][1] - (i128)v[k][0] * v[i][1];
+            lift[i] = (i128)v[i][0] * v[i][0] + (i128)v[i][1] * v[i][1] + (i128)v[i][2] * v[i][2];
+        }
+        /* det = Σ ± lift_l det[i; j; k] over the other three points i < j < k, with
+         * det[i; j; k] = iz m(j,k) - jz m(i,k) + kz m(i,j) */
+        static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+        wide_acc acc = {{0, 0, 0, 0, 0}};
+        for (int l = 0; l < 4; l++) {
+            int i = others[l][0], j = others[l][1], k = others[l][2];
+            i128 sl = (l % 2) ? lift[l] : -lift[l]; /* -alift, +blift, -clift, +dlift */
+            wide_addmul3(&acc, sl, m[j][k], v[i][2]);
+            wide_addmul3(&acc, sl, m[i][k], -v[j][2]);
+            wide_addmul3(&acc, sl, m[i][j], v[k][2]);
+        }
+        return wide_result(&acc, 5L * r.lsb);
     }
     int s = 0;
     if (fit_for_expansions(x, 15, 5, &r, &s)) {
