@@ -9,6 +9,10 @@
  * (at most 2^20 of them) smaller than 2^-55 |det|, which the 2^-30 slack covers.  Both
  * tests stay in normal-range arithmetic (subnormal operands are slow).  Overflow gives
  * inf or NaN, which never passes.
+ * Stage N (narrow integers), first on the exact path: when the coordinates of the call
+ * span few bits (top - lsb), they are small integers in units of 2^lsb and the
+ * determinant is evaluated in 128-bit integers (incircle, orient3d and insphere up to a
+ * 60-bit span with a 320-bit accumulator).
  * Stage B/C (expansions): valid when every coordinate is a multiple of 2^lsb and below
  * 2^(top+1) with degree*lsb >= -950 and degree*(top+2) <= 960: then every product error
  * term is representable and nothing overflows.  Coordinates are scaled by a power of two
@@ -18,9 +22,6 @@
  * (first-order tail terms) with his bounds; for incircle, insphere and in_diametral they
  * go straight to stage D, which is faster there than long tail expansions (measured);
  * incircle and insphere also prefer D when the integers fit in one limb.
- * Stage N (narrow integers) comes first on the exact path: when the coordinates span few
- * bits, the determinant is evaluated in 128-bit integers (for incircle, orient3d and
- * insphere up to a 60-bit span with a 320-bit accumulator).
  * Stage D (integers): all coordinates as integers in units of 2^lsb, any finite input.
  * in_equatorial (degree 6, rarely hot) goes from the filter straight to stage D.
  */
