@@ -23,13 +23,15 @@
 #include <noffset/delaunay3d.h>
 #include <noffset/noffset.h>
 
-enum { P_MAXSTEINER, P_BOX };
+enum { P_MAXSTEINER, P_BOX, P_HGLOB };
 
 static const nof_param_decl params[] = {
     [P_MAXSTEINER] = {"maxsteiner", NOF_PT_INT, "", .def = 2000000, .min = 0, .max = 1e9,
                       .doc = "budget of Steiner points for the boundary recovery"},
     [P_BOX] = {"box", NOF_PT_REAL, "", .def = 3.0, .min = 1.01, .max = 1e6,
                .doc = "size of the enclosing box relative to the bounding box"},
+    [P_HGLOB] = {"hglob", NOF_PT_BOOL, "", .def = 1,
+                 .doc = "bisect surface edges longer than the sizing's hglob at their marker"},
 };
 
 typedef struct surface {
@@ -54,6 +56,10 @@ typedef struct deltri {
     nof_idx np0; /* input points; the box corners follow them in the triangulation */
     split_rec *sp; /* edges to bisect in this pass */
     nof_idx nsp, sp_cap;
+    int use_hglob;
+    int nh;          /* hglob per marker, cached */
+    int32_t hmarker[256];
+    double hval[256];
 } deltri;
 
 static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
@@ -436,6 +442,27 @@ static int fold_pass(deltri *d, int *changed)
     return rc;
 }
 
+/* The boundary-grid edge length hglob at a marker (the sizing of the pipeline or of the
+ * geometry's sidecar), cached; with use_hglob off, no limit. */
+static double hglob(deltri *d, int32_t marker)
+{
+    if (!d->use_hglob)
+        return HUGE_VAL;
+    for (int i = 0; i < d->nh; i++)
+        if (d->hmarker[i] == marker)
+            return d->hval[i];
+    nof_boundary_sizing bs;
+    double v = d->h->sizing_boundary(d->st, marker, NOF_NONE, NOF_NONE, NOF_NONE, &bs) ||
+                       !(bs.hglob > 0)
+                   ? HUGE_VAL
+                   : bs.hglob;
+    if (d->nh < 256) {
+        d->hmarker[d->nh] = marker;
+        d->hval[d->nh++] = v;
+    }
+    return v;
+}
+
 static int recover(deltri *d)
 {
     for (int changed = 1, pass = 0; changed; pass++) {
@@ -446,12 +473,14 @@ static int recover(deltri *d)
         if (!rc)
             rc = fold_pass(d, &changed);
         for (nof_idx i = 0; i < d->s.n && !rc; i++) {
-            if (triangle_ok(d, i, &rc))
+            const nof_idx *t = d->s.tri + 3 * i;
+            int k = (int)longest_edge(d, t);
+            double h = hglob(d, d->s.marker[i]);
+            int too_long = dist2(P(d, t[k]), P(d, t[(k + 1) % 3])) > h * h;
+            if (!too_long && triangle_ok(d, i, &rc))
                 continue;
             if (rc)
                 return d->h->fail(d->st, rc, "%s", d->h->dt3->error(d->dt));
-            const nof_idx *t = d->s.tri + 3 * i;
-            int k = (int)longest_edge(d, t);
             rc = queue_split(d, t[k], t[(k + 1) % 3]);
             changed = 1;
         }
@@ -659,7 +688,8 @@ static int deltri_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         return rc;
     }
     deltri d = {.h = h, .st = st, .m = m, .dt = dt,
-                .budget = h->param_int(st, P_MAXSTEINER), .np0 = m->np};
+                .budget = h->param_int(st, P_MAXSTEINER), .np0 = m->np,
+                .use_hglob = h->param_bool(st, P_HGLOB)};
     double box = h->param_real(st, P_BOX);
     /* the points, then the corners of the enclosing box */
     double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
