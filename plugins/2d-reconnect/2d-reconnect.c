@@ -9,7 +9,7 @@
 
 #include "reconnect2d_grow.h"
 
-enum { P_ISOTROPY, P_PROXIMITY, P_SLACK, P_RECOVER, P_SLIDE };
+enum { P_ISOTROPY, P_PROXIMITY, P_SLACK, P_OWN_BASE, P_RECOVER, P_SLIDE };
 
 static const nof_param_decl params[] = {
     [P_ISOTROPY] = {"isotropy", NOF_PT_REAL, "", .def = 1.5, .min = 0.01, .max = 1e6,
@@ -22,6 +22,9 @@ static const nof_param_decl params[] = {
                  .doc = "a point is rejected for making a locked front edge non-Delaunay only when "
                         "the edge's opposite vertex lies deeper than this fraction of the layer "
                         "thickness inside the new circle (0: any violation)"},
+    [P_OWN_BASE] = {"own_base_exempt", NOF_PT_BOOL, "", .def = 0,
+                     .doc = "the Delaunay rule ignores the front edges at the point's own parent "
+                            "(its layer cell's shape at corners; 2d-bmcdt splits them later)"},
     [P_RECOVER] = {"recover", NOF_PT_BOOL, "", .def = 1,
                    .doc = "recover a new front edge by swapping when the reconnection did not "
                           "make it (else the front stops there)"},
@@ -35,6 +38,7 @@ static int reconnect_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     opt.isotropy = h->param_real(st, P_ISOTROPY);
     opt.proximity = h->param_real(st, P_PROXIMITY);
     opt.slack = h->param_real(st, P_SLACK);
+    opt.own_base_free = h->param_bool(st, P_OWN_BASE);
     opt.recover = h->param_bool(st, P_RECOVER);
     opt.slide = h->param_bool(st, P_SLIDE);
     reconnect2d_figures f;

@@ -550,7 +550,10 @@ static int insert_image(rg *g, int32_t k, int32_t layer)
             continue;
         if (tag < 0) {
             /* after the insertion the rim edge a->b has the triangle (a, b, p) on this
-             * side and keeps its apex c on the other */
+             * side and keeps its apex c on the other; the point's own base edges are
+             * exempt when own_base_free (their cell's shape, not a collision) */
+            if (g->opt->own_base_free && (a == im->origin || b == im->origin))
+                continue;
             nof_idx n = kk->neighbor(g->dt, he);
             if (n < 0 || kk->is_infinite(g->dt, n / 3))
                 continue;

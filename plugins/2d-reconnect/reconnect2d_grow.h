@@ -12,6 +12,7 @@ typedef struct reconnect2d_options {
                       * to a vertex of its cavity or a locked edge on the cavity's rim */
     double slack;    /* a locked front edge counts as made non-Delaunay when the apex lies
                       * deeper than slack * thickness inside the new circle */
+    int own_base_free; /* the Delaunay rule skips the front edges at the point's parent */
     int recover;     /* recover a new front edge by swapping when it is not an edge */
     int slide;       /* chain ends next to a wall move along the wall */
 } reconnect2d_options;

@@ -322,6 +322,27 @@ static void test_recovery_by_swapping(void **state)
     nof_mesh_free(b);
 }
 
+/* A block with right-angle corners inside a square, the front growing outwards: the
+ * strict rule stops the layers where a corner's sheared cells would make their own base
+ * edges non-Delaunay; own_base_exempt lets them grow on (2d-bmcdt splits those edges). */
+static void test_own_base_exempt(void **state)
+{
+    (void)state;
+    const char *sizing = "{\"global\": {\"hloc\": 0.005, \"factor\": 1.3, \"maxlevel\": 12,"
+                         " \"hglob\": 1},"
+                         " \"interfaces\": [{\"boundary\": \"iface\", \"sides\": [\"outside\"]}]}";
+    const char *keys[] = {"front_edges_locked", "rejected_delaunay", NULL};
+    double strict[2], exempt[2];
+    nof_mesh *a = island(4, 1.0, 20), *b = island(4, 1.0, 20);
+    assert_true(reconnect(a, NULL, sizing, keys, strict));
+    assert_true(reconnect(b, "{\"own_base_exempt\": true}", sizing, keys, exempt));
+    assert_true(strict[1] > 0);
+    assert_true(exempt[1] < strict[1]);
+    assert_true(exempt[0] > strict[0]);
+    nof_mesh_free(a);
+    nof_mesh_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -331,6 +352,7 @@ int main(void)
         cmocka_unit_test(test_after_cdt_same_result),
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_recovery_by_swapping),
+        cmocka_unit_test(test_own_base_exempt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
