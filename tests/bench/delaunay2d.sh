@@ -28,7 +28,8 @@ if [ ! -x "$cgal" ] && [ -f /usr/include/CGAL/Delaunay_triangulation_2.h ]; then
         echo "delaunay2d: could not build the CGAL peer"
 fi
 
-# median of RUNS runs of a command: prints "wall user peak_kb"
+# median of RUNS runs of a command (by wall time): prints "wall user peak_kb".  On a shared
+# machine user time is the steadier figure, so the ratios to random input use it.
 measure() {
     i=0
     : >"$dir/runs.txt"
@@ -57,9 +58,9 @@ for kind in random grid layers; do
     done
 done | awk '
     $4 == "n/a" { printf "  %-7s %-8s not available\n", $1, $2; next }
-    { wall[$1 "," $2] = $4
+    { user[$1 "," $2] = $5
       printf "  %-7s %-8s %6.2f s  %6.2f s  %6.0f MB  %5.1f B/tri", $1, $2, $4, $5, $6 / 1024, $6 * 1024 / $3
-      if ($1 != "random" && wall["random," $2] > 0) printf "  (%.2fx random)", $4 / wall["random," $2]
+      if ($1 != "random" && user["random," $2] > 0) printf "  (%.2fx random, user time)", $5 / user["random," $2]
       printf "\n" }'
 
 echo "2d-isotropic on the shared 2D geometries (time, points, points added by 2d-conforming):"
