@@ -42,7 +42,7 @@ static nof_mesh *l_shape(int with_seeds)
 
 static void check_l_shape(nof_mesh *m)
 {
-    char msg[512];
+    char msg[1100];
     assert_int_equal(cdt_test_run(nof_plugin_entry(), NULL, m, msg, sizeof msg, NULL, NULL), 0);
     assert_int_equal(m->adj_valid, 1);
     assert_valid(m, 0);
@@ -78,7 +78,7 @@ static void test_point_on_segment(void **state)
     double on[2] = {1, 0}, in[2] = {1, 1};
     assert_int_equal(nof_mesh_add_point(m, on, NOF_LAYER_NONE, NOF_NONE, NOF_PF_INPUT, NULL), 0);
     assert_int_equal(nof_mesh_add_point(m, in, NOF_LAYER_NONE, NOF_NONE, NOF_PF_INPUT, NULL), 0);
-    char msg[512];
+    char msg[1100];
     assert_int_equal(cdt_test_run(nof_plugin_entry(), NULL, m, msg, sizeof msg, NULL, NULL), 0);
     assert_int_equal(m->nb, 5); /* the bottom segment is split at (1, 0) */
     for (nof_idx j = 0; j < m->nb; j++) {
@@ -97,7 +97,7 @@ static void test_point_on_segment(void **state)
 static void test_errors(void **state)
 {
     (void)state;
-    char msg[512];
+    char msg[1100];
     /* crossing segments */
     nof_mesh *m = nof_mesh_new(2);
     double sq[] = {0, 0, 2, 0, 2, 2, 0, 2};
@@ -150,7 +150,7 @@ static void test_point_set(void **state)
         }
         assert_int_equal(nof_mesh_add_point(m, p, NOF_LAYER_NONE, NOF_NONE, 0, NULL), 0);
     }
-    char msg[512];
+    char msg[1100];
     assert_int_equal(cdt_test_run(nof_plugin_entry(), NULL, m, msg, sizeof msg, NULL, NULL), 0);
     assert_true(m->ne > 500);
     assert_int_equal(m->nb, 0);

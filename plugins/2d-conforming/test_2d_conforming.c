@@ -22,7 +22,7 @@ static double urand(void)
 
 static void assert_bmcdt(nof_mesh *m, const char *params)
 {
-    char msg[512], why[200];
+    char msg[1100], why[200];
     double unresolved = -1;
     int rc = cdt_test_run(nof_plugin_entry(), params, m, msg, sizeof msg, "unresolved", &unresolved);
     if (rc)
@@ -151,7 +151,7 @@ static void test_budget(void **state)
 {
     (void)state;
     nof_mesh *m = thin_stack(0.01);
-    char msg[512];
+    char msg[1100];
     double unresolved = -1;
     assert_int_equal(cdt_test_run(nof_plugin_entry(), "{\"max_points\": 3}", m, msg, sizeof msg,
                                   "unresolved", &unresolved), 0);
