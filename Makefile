@@ -54,7 +54,7 @@ $(1)_SRC := $$(filter-out plugins/$(1)/test_%.c,$$(wildcard plugins/$(1)/*.c)) $
 $(1)_OBJ := $$(patsubst %.c,$(BUILD)/obj/%.pic.o,$$($(1)_SRC))
 $(BUILD)/plugins/$(1).so: $$($(1)_OBJ)
 	@mkdir -p $$(@D)
-	$$(CC) -shared $$(ALL_LDFLAGS) -Wl,--no-undefined -o $$@ $$^ -lm $$($(1)_LIBS)
+	$$(CC) -shared $$(ALL_LDFLAGS) -Wl,--no-undefined -o $$@.tmp $$^ -lm $$($(1)_LIBS) && mv -f $$@.tmp $$@
 all: $(BUILD)/plugins/$(1).so
 $(1)_TESTS := $$(patsubst plugins/$(1)/%.c,$(BUILD)/tests/plugins/$(1)/%,$$(wildcard plugins/$(1)/test_*.c))
 $(BUILD)/tests/plugins/$(1)/%: plugins/$(1)/%.c $$($(1)_OBJ) $(LIBNOFFSET)

@@ -8,12 +8,12 @@ NOFFSET_BIN := $(BUILD)/bin/noffset
 
 $(LIBNOFFSET): $(FW_OBJ)
 	@mkdir -p $(@D)
-	rm -f $@
-	ar rcs $@ $^
+	rm -f $@.tmp
+	ar rcs $@.tmp $^ && mv -f $@.tmp $@
 
 $(NOFFSET_BIN): $(CLI_OBJ) $(LIBNOFFSET)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(HOST_LIBS)
+	$(CC) $(ALL_LDFLAGS) -o $@.tmp $^ $(HOST_LIBS) && mv -f $@.tmp $@
 
 all: $(NOFFSET_BIN)
 

@@ -133,6 +133,31 @@ static double num(const cJSON *o, const char *key)
     return cJSON_IsNumber(v) ? v->valuedouble : cJSON_IsBool(v) ? cJSON_IsTrue(v) : NAN;
 }
 
+/* Every number (and boolean) below o as a row "prefix.key.key"; arrays of objects are
+ * indexed by their "name" (or position).  Timings of the verifier itself are skipped. */
+static void collect_numbers(table *t, int p, const cJSON *o, const char *prefix)
+{
+    int i = 0;
+    for (const cJSON *c = o->child; c; c = c->next, i++) {
+        char key[160];
+        const cJSON *nm = cJSON_IsObject(c) ? cJSON_GetObjectItemCaseSensitive(c, "name") : NULL;
+        if (c->string)
+            snprintf(key, sizeof key, "%s.%s", prefix, c->string);
+        else if (cJSON_IsString(nm))
+            snprintf(key, sizeof key, "%s[%s]", prefix, nm->valuestring);
+        else
+            snprintf(key, sizeof key, "%s[%d]", prefix, i);
+        if (c->string && (strcmp(c->string, "wall_s") == 0 || strstr(c->string, "time")))
+            continue;
+        if (cJSON_IsNumber(c) || cJSON_IsBool(c)) {
+            double x = cJSON_IsBool(c) ? cJSON_IsTrue(c) : c->valuedouble;
+            put(t, key, p, &x, 1, 0);
+        } else if ((cJSON_IsObject(c) || cJSON_IsArray(c)) && strlen(key) < 120) {
+            collect_numbers(t, p, c, key);
+        }
+    }
+}
+
 /* Collects the figures of `runs` reports of pipeline p into the table. */
 static void collect(table *t, int p, cJSON **runs, int nruns)
 {
@@ -183,31 +208,16 @@ static void collect(table *t, int p, cJSON **runs, int nruns)
             put(t, key, p, &x, 1, 0);
         }
     }
-    /* the verifier's verdict and figures: every number at the top level of its report and
-     * one level down (quality, conformity, ...) */
+    /* the verifier's verdict and figures: every number of its report, nested objects
+     * flattened to dotted keys (quality.aspect_ratio.median, ...) */
     const cJSON *chk = cJSON_GetObjectItemCaseSensitive(runs[0], "check");
-    for (const cJSON *c = chk ? chk->child : NULL; c; c = c->next) {
-        char key[160];
-        if (cJSON_IsNumber(c) || cJSON_IsBool(c)) {
-            if (strcmp(c->string, "wall_s") == 0)
-                continue;
-            snprintf(key, sizeof key, "check %s", c->string);
-            double x = cJSON_IsBool(c) ? cJSON_IsTrue(c) : c->valuedouble;
-            put(t, key, p, &x, 1, 0);
-        } else if (cJSON_IsObject(c)) {
-            for (const cJSON *d = c->child; d; d = d->next)
-                if (cJSON_IsNumber(d) || cJSON_IsBool(d)) {
-                    snprintf(key, sizeof key, "check %s.%s", c->string, d->string);
-                    double x = cJSON_IsBool(d) ? cJSON_IsTrue(d) : d->valuedouble;
-                    put(t, key, p, &x, 1, 0);
-                }
-        }
-    }
+    if (chk)
+        collect_numbers(t, p, chk, "check");
 }
 
 static void print_table(const table *t, int np, char **pipes, const char *geom)
 {
-    printf("\n== %s\n%-44s", geom, "");
+    printf("\n== %s\n%-52s", geom, "");
     for (int p = 0; p < np; p++) {
         const char *b = strrchr(pipes[p], '/');
         printf(" %c: %-20.20s", 'A' + p, b ? b + 1 : pipes[p]);
@@ -217,7 +227,7 @@ static void print_table(const table *t, int np, char **pipes, const char *geom)
     printf("\n");
     for (int i = 0; i < t->nrows; i++) {
         const row *r = &t->rows[i];
-        printf("%-44.44s", r->key);
+        printf("%-52.52s", r->key);
         for (int p = 0; p < np; p++) {
             char cell[64];
             if (!r->have[p])

@@ -2,6 +2,8 @@
 #ifndef NOFFSET_NOFFSET_H
 #define NOFFSET_NOFFSET_H
 #include "abi.h"
+#include "delaunay2d.h"
+#include "delaunay3d.h"
 #include "host.h"
 #include "mesh.h"
 #include "plugin.h"
