@@ -18,7 +18,7 @@ RUNS=${1:-3}
 SCALES=${2:-"1 2 4 8 16 32"}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 noffset=$top/$BUILD/bin/noffset
-geo=${NOF_GEOMETRY_DIR:-/work/shared/geometry}
+geo=${NOF_GEOMETRY_DIR:-$(cd "$top/.." && pwd)/shared/geometry}
 [ -x "$noffset" ] || { echo "2d-noffset: $noffset is not built"; exit 1; }
 [ -x /usr/bin/time ] || { echo "2d-noffset: /usr/bin/time is missing (apt-get install time)"; exit 1; }
 dir=$top/$BUILD/bench/2d-noffset

@@ -64,7 +64,7 @@ done | awk '
       printf "\n" }'
 
 echo "2d-isotropic on the shared 2D geometries (time, points, points added by 2d-conforming):"
-for g in ../shared/geometry/*.poly /work/shared/geometry/*.poly; do
+for g in ../shared/geometry/*.poly; do
     [ -f "$g" ] || continue
     [ "$(awk '!/^#/ && NF {print $2; exit}' "$g")" = 2 ] || continue
     name=$(basename "$g" .poly)

@@ -20,7 +20,10 @@ import os
 import random
 import sys
 
-sys.path.insert(0, "/work/shared/tools/geometry")
+# the shared generators live beside the checkout: <repo>/../shared/tools/geometry
+_here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.environ.get("NOF_SHARED_GEOMETRY_TOOLS",
+                                  os.path.join(_here, "..", "..", "..", "shared", "tools", "geometry")))
 from geomgen2d import Geometry, Path, arc, front, glob, grid_only, mel  # noqa: E402
 
 

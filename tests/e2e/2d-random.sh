@@ -4,7 +4,7 @@
 # round-bottom trenches, LOCOS-like beaks, thin oxides on arcs, blocks with corners, with
 # random hloc / factor / maxlevel / hglob / maxedgelength).  Every case must
 #   - run (the pipeline's own exact check requires a BMCDT),
-#   - pass the independent verifier (/work/shared/tools/verify/verify.py) with no
+#   - pass the independent verifier (../shared/tools/verify/verify.py) with no
 #     negative Box coupling,
 #   - leave nothing unrefined in 2d-refine (edge lengths, angles) within its budget,
 #   - have no angle above the sidecar's global maxangle away from input corners.
@@ -18,7 +18,7 @@ set -u
 BUILD=${BUILD:-build}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 noffset="$top/$BUILD/bin/noffset"
-verify=/work/shared/tools/verify
+verify=$(cd "$top/.." && pwd)/shared/tools/verify
 if [ -n "${NOF_TEST_QUICK:-}" ]; then N=${NOF_E2E_2D_COUNT:-50}; else N=${NOF_E2E_2D_COUNT:-500}; fi
 first=${NOF_E2E_2D_FIRST:-0}
 if [ ! -x /usr/bin/python3 ] || [ ! -f "$verify/verify.py" ]; then

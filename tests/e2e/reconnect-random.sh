@@ -5,7 +5,7 @@
 # oxides on arcs where fronts collide, blocks with right-angle corners; random hloc,
 # factor, maxlevel, hglob, maxedgelength).  Every case must
 #   - run (the pipeline's own exact check requires a BMCDT),
-#   - pass the independent verifier (/work/shared/tools/verify/verify.py) with no
+#   - pass the independent verifier (../shared/tools/verify/verify.py) with no
 #     negative Box coupling,
 #   - hand every front edge 2d-reconnect locked to 2d-bmcdt as a front edge,
 #   - have grown at least one layer where the geometry has a growing boundary,
@@ -21,7 +21,7 @@ set -u
 BUILD=${BUILD:-build}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 noffset="$top/$BUILD/bin/noffset"
-verify=/work/shared/tools/verify
+verify=$(cd "$top/.." && pwd)/shared/tools/verify
 if [ -n "${NOF_TEST_QUICK:-}" ]; then N=${NOF_E2E_RECONNECT_COUNT:-50}; else N=${NOF_E2E_RECONNECT_COUNT:-500}; fi
 first=${NOF_E2E_RECONNECT_FIRST:-1000}
 if [ ! -x /usr/bin/python3 ] || [ ! -f "$verify/verify.py" ]; then
