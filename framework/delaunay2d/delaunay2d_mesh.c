@@ -183,6 +183,7 @@ typedef struct bnd_rec {
     nof_idx a, b;
     int32_t marker, left, right;
     uint32_t flags;
+    int32_t facet;      /* bfacet of the parent entity */
 } bnd_rec;
 
 static int cmp_bnd(const void *x, const void *y)
@@ -219,6 +220,7 @@ static int export_boundary(const nof_dt2 *dt, nof_mesh *m)
             e->left = m->bregion[2 * tag];
             e->right = m->bregion[2 * tag + 1];
             e->flags = m->bflags[tag];
+            e->facet = m->bfacet[tag];
         } else {
             e->parent = (int64_t)nb_old + k;
             e->along = 0;
@@ -226,6 +228,7 @@ static int export_boundary(const nof_dt2 *dt, nof_mesh *m)
             e->left = exported(dt, t) ? dt2_tri_label(dt, t) : NOF_NONE;
             e->right = exported(dt, o) ? dt2_tri_label(dt, o) : NOF_NONE;
             e->flags = NOF_BF_LOCKED;
+            e->facet = NOF_NONE;
         }
         k++;
     }
@@ -239,6 +242,7 @@ static int export_boundary(const nof_dt2 *dt, nof_mesh *m)
             m->bregion[2 * j] = r[j].left;
             m->bregion[2 * j + 1] = r[j].right;
             m->bflags[j] = r[j].flags;
+            m->bfacet[j] = r[j].facet;
         }
         m->nb = n;
     }

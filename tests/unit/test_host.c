@@ -13,6 +13,8 @@
 #include "host/params.h"
 #include "host/sizing.h"
 #include "io/io.h"
+#include "delaunay2d/delaunay2d.h"
+#include "pipeline/prepare.h"
 #include "mesh/mesh.h"
 #include "pipeline/pipeline.h"
 #include "util/suggest.h"
@@ -355,6 +357,38 @@ static void test_bfacet_from_readers(void **state)
     nof_mesh_free(m);
 }
 
+/* The kernel's export keeps every sub-segment's bfacet (the input segment it lies on). */
+static void test_bfacet_through_kernel_export(void **state)
+{
+    (void)state;
+    nof_mesh *m = NULL;
+    nof_error err = {0};
+    assert_int_equal(nof_read_geometry("pipelines/geometry/trench-igbt.poly", &m, NULL, &err), 0);
+    assert_int_equal(nof_prepare_geometry(m, &err), 0);
+    nof_mesh *input = nof_mesh_clone(m);
+    const struct nof_dt2_api *k = &nof_dt2_table;
+    nof_dt2 *dt = NULL;
+    assert_int_equal(k->import_mesh(m, 0, &dt, NULL, 0), 0);
+    assert_int_equal(k->label_regions(dt, 1, m->seed_xyz, m->seed_region, m->nseeds, -99, NULL), 0);
+    /* split the first segment at its midpoint: both halves must keep bfacet 0 */
+    const double *a = m->xyz + 2 * m->bverts[0], *b = m->xyz + 2 * m->bverts[1];
+    double mid[2] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
+    assert_int_equal(k->insert(dt, mid, NOF_NONE, NULL), 0);
+    assert_int_equal(k->export_mesh(dt, m, NOF_DT2_EXPORT_BOUNDARY), 0);
+    assert_int_equal(m->nb, input->nb + 1);
+    int on_first = 0;
+    for (nof_idx j = 0; j < m->nb; j++) {
+        int32_t f = m->bfacet[j];
+        assert_true(f >= 0 && f < input->nb);
+        assert_int_equal(m->bmarker[j], input->bmarker[f]);
+        on_first += f == 0;
+    }
+    assert_int_equal(on_first, 2);
+    k->destroy(dt);
+    nof_mesh_free(input);
+    nof_mesh_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -369,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_host_table_complete),
         cmocka_unit_test(test_stage_create),
         cmocka_unit_test(test_bfacet_from_readers),
+        cmocka_unit_test(test_bfacet_through_kernel_export),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
