@@ -1324,6 +1324,9 @@ static int grow_all(nf *g)
             if (grown == 0)
                 break;
             layers++;
+            /* progress: regions done plus this region's share of its layer budget */
+            h->progress(g->st, (r + (double)layers / (rs.maxlevel > layers ? rs.maxlevel : layers + 1)) /
+                                   m->nregions);
         }
         h->log(g->st, NOF_LOG_INFO, "2d-noffset: region %s: %d front edges, %d layers, %d cells",
                m->regions[r].name, (int)nfront, (int)layers, (int)(g->nc - cells));

@@ -33,4 +33,11 @@ grep -q "<VTKFile" "$WORK/x.out" && ok "--format vtu wrote VTK to x.out" || bad 
 # determinism: same input and parameters -> byte-identical output
 "$NOFFSET" run "$WORK/p.json" -i "$G" -q -o "$WORK/a.node" && "$NOFFSET" run "$WORK/p.json" -i "$G" -q -o "$WORK/b.node"
 cmp -s "$WORK/a.node" "$WORK/b.node" && ok "byte-identical output" || bad "output differs between runs"
+# progress on stderr only when it is a terminal (script(1) gives the run a pty)
+if command -v script >/dev/null 2>&1; then
+    script -qc "$NOFFSET run $TOP/pipelines/2d-noffset.json -i $TOP/pipelines/geometry/nmos.poly -o none" /dev/null 2>&1 |
+        tr '\r' '\n' | grep -q "2d-noffset: .*%" && ok "progress shown on a terminal" || bad "no progress on a terminal"
+    "$NOFFSET" run "$TOP/pipelines/2d-noffset.json" -i "$TOP/pipelines/geometry/nmos.poly" -o none 2>"$WORK/e" >/dev/null
+    grep -q "%" "$WORK/e" && bad "progress printed to a non-terminal" || ok "no progress when stderr is a file"
+fi
 finish
