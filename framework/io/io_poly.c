@@ -3,6 +3,7 @@
 #include "io/io_internal.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -313,43 +314,56 @@ done:
     return rc;
 }
 
-typedef struct vkey {
-    double x[3];
-    nof_idx i;
-} vkey;
-
-static int vkey_cmp(const void *a, const void *b)
+/* Hash of a point's coordinates; -0.0 is folded onto 0.0 so that equal values hash
+ * equally. */
+static uint64_t point_hash(const double *x, int dim)
 {
-    const vkey *p = a, *q = b;
-    for (int k = 0; k < 3; k++)
-        if (p->x[k] != q->x[k])
-            return p->x[k] < q->x[k] ? -1 : 1;
-    return (p->i > q->i) - (p->i < q->i);
+    uint64_t h = 0x9e3779b97f4a7c15u;
+    for (int k = 0; k < dim; k++) {
+        double v = x[k] == 0 ? 0.0 : x[k];
+        uint64_t b;
+        memcpy(&b, &v, sizeof b);
+        h ^= b + 0x9e3779b97f4a7c15u + (h << 6) + (h >> 2);
+        h *= 0xff51afd7ed558ccdu;
+    }
+    return h ^ (h >> 33);
 }
 
-/* Exactly equal coordinates (sorted, so O(n log n)). */
+/* Exactly equal coordinates, in O(n) by open addressing; the first duplicate in file
+ * order is reported, naming the earlier vertex it repeats. */
 int io_check_duplicates(const char *path, const nof_mesh *m, long base, const int *vline,
                         nof_error *err)
 {
-    vkey *k = nof_xrealloc_array(NULL, (size_t)m->np, sizeof *k);
-    if (!k)
+    size_t cap = 16;
+    while (cap < 2 * (size_t)m->np)
+        cap *= 2;
+    nof_idx *slot = nof_xrealloc_array(NULL, cap, sizeof *slot);
+    if (!slot)
         return io_oom(path, err);
-    for (nof_idx i = 0; i < m->np; i++) {
-        memset(k[i].x, 0, sizeof k[i].x);
-        memcpy(k[i].x, m->xyz + (size_t)m->dim * i, sizeof(double) * (size_t)m->dim);
-        /* -0.0 == 0.0 compares equal already */
-        k[i].i = i;
-    }
-    qsort(k, (size_t)m->np, sizeof *k, vkey_cmp);
+    memset(slot, 0xff, cap * sizeof *slot); /* NOF_NONE */
+    const int d = m->dim;
     int rc = 0;
-    for (nof_idx i = 1; i < m->np && rc == 0; i++)
-        if (k[i].x[0] == k[i - 1].x[0] && k[i].x[1] == k[i - 1].x[1] &&
-            k[i].x[2] == k[i - 1].x[2]) {
-            nof_idx a = k[i - 1].i, b = k[i].i; /* a < b */
-            rc = nof_error_set(err, NOF_EGEOM, "%s:%d: vertex %ld duplicates vertex %ld", path,
-                               vline[b], (long)b + base, (long)a + base);
+    for (nof_idx i = 0; i < m->np && rc == 0; i++) {
+        const double *x = m->xyz + (size_t)d * i;
+        size_t h = (size_t)point_hash(x, d) & (cap - 1);
+        for (;; h = (h + 1) & (cap - 1)) {
+            nof_idx j = slot[h];
+            if (j == NOF_NONE) {
+                slot[h] = i;
+                break;
+            }
+            const double *y = m->xyz + (size_t)d * j;
+            int same = 1;
+            for (int k = 0; k < d; k++)
+                same &= x[k] == y[k];
+            if (same) {
+                rc = nof_error_set(err, NOF_EGEOM, "%s:%d: vertex %ld duplicates vertex %ld", path,
+                                   vline[i], (long)i + base, (long)j + base);
+                break;
+            }
         }
-    free(k);
+    }
+    free(slot);
     return rc;
 }
 
