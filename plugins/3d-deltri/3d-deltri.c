@@ -37,6 +37,7 @@ static const nof_param_decl params[] = {
 typedef struct surface {
     nof_idx *tri;     /* 3 per triangle, dt point ids */
     int32_t *marker;
+    double *hmax;     /* longest edge allowed (hglob), HUGE_VAL for none */
     nof_idx n, cap;
 } surface;
 
@@ -57,9 +58,6 @@ typedef struct deltri {
     split_rec *sp; /* edges to bisect in this pass */
     nof_idx nsp, sp_cap;
     int use_hglob;
-    int nh;          /* hglob per marker, cached */
-    int32_t hmarker[256];
-    double hval[256];
 } deltri;
 
 static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
@@ -77,7 +75,7 @@ static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
     return 0;
 }
 
-static int surf_add(deltri *d, nof_idx a, nof_idx b, nof_idx c, int32_t marker)
+static int surf_add(deltri *d, nof_idx a, nof_idx b, nof_idx c, int32_t marker, double hmax)
 {
     surface *s = &d->s;
     if (s->n == s->cap) {
@@ -87,11 +85,15 @@ static int surf_add(deltri *d, nof_idx a, nof_idx b, nof_idx c, int32_t marker)
         cap = s->cap;
         if (grow((void **)&s->marker, &cap, s->n + 1, sizeof *s->marker))
             return NOF_ENOMEM;
+        cap = s->cap;
+        if (grow((void **)&s->hmax, &cap, s->n + 1, sizeof *s->hmax))
+            return NOF_ENOMEM;
         s->cap = cap;
     }
     s->tri[3 * s->n] = a;
     s->tri[3 * s->n + 1] = b;
     s->tri[3 * s->n + 2] = c;
+    s->hmax[s->n] = hmax;
     s->marker[s->n++] = marker;
     return 0;
 }
@@ -265,7 +267,7 @@ static int apply_splits(deltri *d)
             t[1] = mid;
             t[2] = o;
             nof_idx j = d->s.n;
-            if (surf_add(d, mid, w, o, d->s.marker[i]))
+            if (surf_add(d, mid, w, o, d->s.marker[i], d->s.hmax[i]))
                 return h->fail(d->st, NOF_ENOMEM, "out of memory");
             if (top + 2 > 64)
                 return h->fail(d->st, NOF_EALGO, "surface subdivision too deep");
@@ -442,25 +444,17 @@ static int fold_pass(deltri *d, int *changed)
     return rc;
 }
 
-/* The boundary-grid edge length hglob at a marker (the sizing of the pipeline or of the
- * geometry's sidecar), cached; with use_hglob off, no limit. */
-static double hglob(deltri *d, int32_t marker)
+/* The boundary-grid edge length hglob at a marker between regions left and right (the
+ * sizing of the pipeline or of the geometry's sidecar; capped by the regions'
+ * maxedgelength when they are known); with use_hglob off, no limit. */
+static double hglob(deltri *d, int32_t marker, int32_t left, int32_t right)
 {
     if (!d->use_hglob)
         return HUGE_VAL;
-    for (int i = 0; i < d->nh; i++)
-        if (d->hmarker[i] == marker)
-            return d->hval[i];
     nof_boundary_sizing bs;
-    double v = d->h->sizing_boundary(d->st, marker, NOF_NONE, NOF_NONE, NOF_NONE, &bs) ||
-                       !(bs.hglob > 0)
-                   ? HUGE_VAL
-                   : bs.hglob;
-    if (d->nh < 256) {
-        d->hmarker[d->nh] = marker;
-        d->hval[d->nh++] = v;
-    }
-    return v;
+    if (d->h->sizing_boundary(d->st, marker, left, right, NOF_NONE, &bs) || !(bs.hglob > 0))
+        return HUGE_VAL;
+    return bs.hglob;
 }
 
 static int recover(deltri *d)
@@ -475,7 +469,7 @@ static int recover(deltri *d)
         for (nof_idx i = 0; i < d->s.n && !rc; i++) {
             const nof_idx *t = d->s.tri + 3 * i;
             int k = (int)longest_edge(d, t);
-            double h = hglob(d, d->s.marker[i]);
+            double h = d->s.hmax[i];
             int too_long = dist2(P(d, t[k]), P(d, t[(k + 1) % 3])) > h * h;
             if (!too_long && triangle_ok(d, i, &rc))
                 continue;
@@ -522,8 +516,12 @@ static nof_idx surface_lookup(const face_key *keys, nof_idx n, nof_idx a, nof_id
     return f ? f->tri : NOF_NONE;
 }
 
-/* Regions by flooding from the region points; then the mesh is rewritten. */
-static int label_and_write(deltri *d)
+#define UNSET_REGION INT32_MIN
+
+/* Regions by flooding from the region points without crossing the surface: *reg_out
+ * (per slot, UNSET_REGION outside) and *keys_out (the sorted surface triangles), both
+ * allocated here. */
+static int label(deltri *d, int32_t **reg_out, face_key **keys_out)
 {
     const nof_host *h = d->h;
     nof_mesh *m = d->m;
@@ -532,6 +530,8 @@ static int label_and_write(deltri *d)
     nof_idx *stack = malloc((size_t)(nslots ? nslots : 1) * sizeof *stack);
     face_key *keys = malloc((size_t)(ns ? ns : 1) * sizeof *keys);
     int rc = 0;
+    *reg_out = NULL;
+    *keys_out = NULL;
     if (!reg || !stack || !keys) {
         rc = h->fail(d->st, NOF_ENOMEM, "out of memory");
         goto done;
@@ -542,7 +542,7 @@ static int label_and_write(deltri *d)
         keys[i].tri = i;
     }
     qsort(keys, (size_t)ns, sizeof *keys, cmp_face);
-    const int32_t unset = INT32_MIN;
+    const int32_t unset = UNSET_REGION;
     for (nof_idx t = 0; t < nslots; t++)
         reg[t] = unset;
     for (nof_idx k = 0; k < m->nseeds && !rc; k++) {
@@ -587,9 +587,51 @@ static int label_and_write(deltri *d)
             }
         }
     }
-    if (rc)
-        goto done;
-    /* elements */
+done:
+    free(stack);
+    if (rc) {
+        free(reg);
+        free(keys);
+        return rc;
+    }
+    *reg_out = reg;
+    *keys_out = keys;
+    return 0;
+}
+
+/* Regions on the normal side and the other side of surface triangle i. */
+static int triangle_sides(deltri *d, const int32_t *reg, nof_idx i, int32_t side[2])
+{
+    const nof_host *h = d->h;
+    const nof_idx *t = d->s.tri + 3 * i;
+    nof_idx face, apex[2];
+    side[0] = side[1] = NOF_NONE;
+    if (h->dt3->find_face(d->dt, t[0], t[1], t[2], &face) || face == NOF_NONE)
+        return h->fail(d->st, NOF_EALGO, "surface triangle %d was lost", (int)i);
+    face_apexes(d, face, apex);
+    nof_idx slots[2] = {face >> 2, NOF_NONE};
+    nof_idx v[4], n[4];
+    h->dt3->tet(d->dt, face >> 2, v, n, NULL);
+    slots[1] = n[face & 3] == NOF_NONE ? NOF_NONE : n[face & 3] >> 2;
+    for (int k = 0; k < 2; k++) {
+        if (apex[k] == NOF_NONE || slots[k] == NOF_NONE)
+            continue;
+        int32_t r = reg[slots[k]] == UNSET_REGION ? NOF_NONE : reg[slots[k]];
+        double o = h->pred->orient3d(P(d, t[0]), P(d, t[1]), P(d, t[2]), P(d, apex[k]));
+        side[o < 0 ? 0 : 1] = r;
+    }
+    return 0;
+}
+
+/* The labelled tetrahedra, the surface triangles with their regions and the locked
+ * faces written into the mesh. */
+static int write_mesh(deltri *d, const int32_t *reg, const face_key *keys)
+{
+    const nof_host *h = d->h;
+    nof_mesh *m = d->m;
+    nof_idx nslots = h->dt3->tet_slots(d->dt), ns = d->s.n;
+    const int32_t unset = UNSET_REGION;
+    int rc = 0;
     h->mesh_clear_elements(m);
     for (nof_idx t = 0; t < nslots && !rc; t++) {
         nof_idx v[4];
@@ -607,35 +649,20 @@ static int label_and_write(deltri *d)
             rc = h->fail(d->st, NOF_ENOMEM, "out of memory");
     }
     if (rc)
-        goto done;
+        return rc;
     /* boundary entities: the surface triangles with the regions on both sides */
     m->nb = 0;
     for (nof_idx i = 0; i < ns && !rc; i++) {
         const nof_idx *t = d->s.tri + 3 * i;
-        nof_idx face, apex[2];
-        int32_t side[2] = {NOF_NONE, NOF_NONE}; /* normal side, other side */
-        if (h->dt3->find_face(d->dt, t[0], t[1], t[2], &face) || face == NOF_NONE) {
-            rc = h->fail(d->st, NOF_EALGO, "surface triangle %d was lost", (int)i);
+        int32_t side[2];
+        if ((rc = triangle_sides(d, reg, i, side)))
             break;
-        }
-        face_apexes(d, face, apex);
-        nof_idx slots[2] = {face >> 2, NOF_NONE};
-        nof_idx v[4], n[4];
-        h->dt3->tet(d->dt, face >> 2, v, n, NULL);
-        slots[1] = n[face & 3] == NOF_NONE ? NOF_NONE : n[face & 3] >> 2;
-        for (int k = 0; k < 2; k++) {
-            if (apex[k] == NOF_NONE || slots[k] == NOF_NONE)
-                continue;
-            int32_t r = reg[slots[k]] == unset ? NOF_NONE : reg[slots[k]];
-            double o = h->pred->orient3d(P(d, t[0]), P(d, t[1]), P(d, t[2]), P(d, apex[k]));
-            side[o < 0 ? 0 : 1] = r;
-        }
         nof_idx bv[3] = {d->dt2mesh[t[0]], d->dt2mesh[t[1]], d->dt2mesh[t[2]]};
         if (h->mesh_add_boundary(m, bv, d->s.marker[i], side[0], side[1], NOF_BF_GEOMETRY, NULL))
             rc = h->fail(d->st, NOF_ENOMEM, "out of memory");
     }
     if (rc)
-        goto done;
+        return rc;
     if ((rc = h->mesh_build_adjacency(m)))
         rc = h->fail(d->st, rc, "the tetrahedra do not form a valid mesh");
     /* the surface faces are constraints for the stages after this one (mesh ids below
@@ -651,11 +678,39 @@ static int label_and_write(deltri *d)
             if (surface_lookup(keys, ns, w[0], w[1], w[2]) != NOF_NONE)
                 m->elock[e] |= 1u << f;
         }
-done:
-    free(reg);
-    free(stack);
-    free(keys);
     return rc;
+}
+
+/* Recovery, labelling, and again while the regions now known on both sides of surface
+ * triangles lower their hglob (the maxedgelength caps) below their edges. */
+static int recover_and_label(deltri *d, int32_t **reg, face_key **keys)
+{
+    for (int round = 0;; round++) {
+        int rc = recover(d);
+        if (!rc)
+            rc = label(d, reg, keys);
+        if (rc || !d->use_hglob || round == 8)
+            return rc;
+        int more = 0;
+        for (nof_idx i = 0; i < d->s.n && !rc; i++) {
+            int32_t side[2];
+            if ((rc = triangle_sides(d, *reg, i, side)))
+                break;
+            double hm = hglob(d, d->s.marker[i], side[0], side[1]);
+            if (hm < d->s.hmax[i])
+                d->s.hmax[i] = hm;
+            const nof_idx *t = d->s.tri + 3 * i;
+            int k = (int)longest_edge(d, t);
+            if (dist2(P(d, t[k]), P(d, t[(k + 1) % 3])) > d->s.hmax[i] * d->s.hmax[i])
+                more = 1;
+        }
+        if (rc || !more)
+            return rc;
+        free(*reg);
+        free(*keys);
+        *reg = NULL;
+        *keys = NULL;
+    }
 }
 
 static int points_only(const nof_host *h, nof_stage *st, nof_mesh *m, nof_dt3 *dt)
@@ -731,12 +786,19 @@ static int deltri_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         d.dt2mesh[m->np + c] = NOF_NONE;
     for (nof_idx j = 0; j < m->nb && !rc; j++)
         rc = surf_add(&d, m->bverts[3 * j], m->bverts[3 * j + 1], m->bverts[3 * j + 2],
-                      m->bmarker[j]);
+                      m->bmarker[j], hglob(&d, m->bmarker[j], NOF_NONE, NOF_NONE));
     if (rc) {
         rc = h->fail(st, NOF_ENOMEM, "out of memory");
         goto out;
     }
-    if ((rc = recover(&d)) || (rc = label_and_write(&d)))
+    int32_t *reg = NULL;
+    face_key *keys = NULL;
+    rc = recover_and_label(&d, &reg, &keys);
+    if (!rc)
+        rc = write_mesh(&d, reg, keys);
+    free(reg);
+    free(keys);
+    if (rc)
         goto out;
     h->log(st, NOF_LOG_INFO, "%d tetrahedra, %d points (%lld Steiner points on the surface), "
            "%d surface triangles (%.3f s)", (int)m->ne, (int)m->np, (long long)d.steiner,
@@ -749,6 +811,7 @@ out:
     free(d.dt2mesh);
     free(d.s.tri);
     free(d.s.marker);
+    free(d.s.hmax);
     free(d.sp);
     h->dt3->destroy(dt);
     return rc;
