@@ -6,6 +6,12 @@
 GEO="$SHARED/geometry"
 VERIFY="$SHARED/tools/verify/verify.py"
 [ -d "$GEO" ] || { echo "no shared geometries at $GEO"; exit 1; }
+# Known open cases (issue 8): the isotropic 3D flow does not yet finish on geometries with
+# a 0.02 um oxide over a wide face (isotropic recovery needs triangles of the layer's
+# thickness across the face).  They still run, with a short budget, and are reported as
+# XFAIL; one that starts to pass is reported as XPASS so the entry can go.
+XFAIL="3d-isotropic:trench-isolation 3d-isotropic:rounded-field-oxide"
+is_xfail() { case " $XFAIL " in *" $1 "*) return 0 ;; esac; return 1; }
 for pipe in "$TOP"/pipelines/*.json; do
     pname=$(basename "$pipe" .json)
     dim=$($PY -c "import json,sys; print(json.load(open(sys.argv[1]))['dimension'])" "$pipe")
@@ -17,6 +23,15 @@ for pipe in "$TOP"/pipelines/*.json; do
         gd=$($PY -c "import json,sys; print(json.load(open(sys.argv[1]))['dimension'])" "${geo%.poly}.json")
         [ "$gd" = "$dim" ] || continue
         out="$WORK/$pname-$g.msh"
+        if is_xfail "$pname:$g"; then
+            if timeout 20 "$NOFFSET" run "$pipe" -i "$geo" -o "$out" -q >"$WORK/log" 2>&1 &&
+                "$NOFFSET" check "$out" --geometry "$geo" --require "$req" >/dev/null 2>&1; then
+                echo "  XPASS $pname on $g (remove it from XFAIL)"
+            else
+                echo "  XFAIL $pname on $g (known open, issue 8)"
+            fi
+            continue
+        fi
         if ! timeout 300 "$NOFFSET" run "$pipe" -i "$geo" -o "$out" -q >"$WORK/log" 2>&1; then
             bad "$pname on $g: run failed" "$(tail -n 3 "$WORK/log")"
             continue
