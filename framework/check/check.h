@@ -92,6 +92,8 @@ typedef struct nof_check_interface {
     int32_t marker;             /* NOF_NONE when keyed by the region pair */
     char name[64];              /* the marker's name in the mesh's boundary table, or "" */
     int32_t region_a, region_b; /* region_b NOF_NONE at the outer boundary */
+    int32_t side;               /* the region whose elements are measured: each side of an
+                                 * interface has its own entry (a first layer grows into one) */
     nof_check_stats aniso;
 } nof_check_interface;
 

@@ -57,7 +57,7 @@ static double face_area(const double *a, const double *b, const double *cc)
 }
 
 typedef struct aniso_rec {
-    int32_t marker, ra, rb;
+    int32_t marker, ra, rb, side;
     double value;
 } aniso_rec;
 
@@ -70,6 +70,8 @@ static int cmp_aniso(const void *x, const void *y)
         return p->ra < q->ra ? -1 : 1;
     if (p->rb != q->rb)
         return p->rb < q->rb ? -1 : 1;
+    if (p->side != q->side)
+        return p->side < q->side ? -1 : 1;
     return (p->value > q->value) - (p->value < q->value);
 }
 
@@ -118,6 +120,7 @@ static int anisotropy(chk_ctx *c)
             a[k].marker = (f->kind & CHK_FK_EXPLICIT) ? f->marker : NOF_NONE;
             a[k].ra = ra;
             a[k].rb = rb;
+            a[k].side = c->treg[t];
             a[k].value = h > 0 ? emax / h : INFINITY;
             k++;
         }
@@ -125,8 +128,9 @@ static int anisotropy(chk_ctx *c)
     qsort(a, (size_t)k, sizeof *a, cmp_aniso);
     int32_t ng = 0;
     for (int64_t i = 0; i < k; i++)
-        if (i == 0 || cmp_aniso(&(aniso_rec){a[i].marker, a[i].ra, a[i].rb, 0.0},
-                                &(aniso_rec){a[i - 1].marker, a[i - 1].ra, a[i - 1].rb, 0.0}))
+        if (i == 0 || cmp_aniso(&(aniso_rec){a[i].marker, a[i].ra, a[i].rb, a[i].side, 0.0},
+                                &(aniso_rec){a[i - 1].marker, a[i - 1].ra, a[i - 1].rb,
+                                             a[i - 1].side, 0.0}))
             ng++;
     r->interfaces = calloc((size_t)ng + 1, sizeof *r->interfaces);
     if (!r->interfaces) {
@@ -138,7 +142,8 @@ static int anisotropy(chk_ctx *c)
     int32_t g = -1;
     for (int64_t i = 0; i < k;) {
         int64_t j = i;
-        while (j < k && a[j].marker == a[i].marker && a[j].ra == a[i].ra && a[j].rb == a[i].rb) {
+        while (j < k && a[j].marker == a[i].marker && a[j].ra == a[i].ra && a[j].rb == a[i].rb &&
+               a[j].side == a[i].side) {
             vals[j - i] = a[j].value;
             j++;
         }
@@ -150,6 +155,7 @@ static int anisotropy(chk_ctx *c)
                          c->m->boundaries[q].name);
         r->interfaces[g].region_a = a[i].ra;
         r->interfaces[g].region_b = a[i].rb;
+        r->interfaces[g].side = a[i].side;
         chk_stats(vals, j - i, &r->interfaces[g].aniso);
         i = j;
     }

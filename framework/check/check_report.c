@@ -175,6 +175,7 @@ cJSON *nof_check_report_json(const nof_check_report *r)
             add_num(e, "region_b", it->region_b);
         else
             cJSON_AddNullToObject(e, "region_b");
+        add_num(e, "side", it->side);
         cJSON_AddItemToObject(e, "anisotropy", stats_json(&it->aniso));
         cJSON_AddItemToArray(an, e);
     }
@@ -295,6 +296,8 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
                 fprintf(f, "regions %d|%d", (int)it->region_a, (int)it->region_b);
             else
                 fprintf(f, "region %d|outside", (int)it->region_a);
+            if (it->region_b != NOF_NONE)
+                fprintf(f, ", side %d", (int)it->side);
             fprintf(f, ": median %.4g, max %.4g (%lld)", it->aniso.median, it->aniso.max,
                     (long long)it->aniso.n);
         }

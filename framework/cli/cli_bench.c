@@ -143,6 +143,9 @@ static void collect_numbers(table *t, int p, const cJSON *o, const char *prefix)
         const cJSON *nm = cJSON_IsObject(c) ? cJSON_GetObjectItemCaseSensitive(c, "name") : NULL;
         if (c->string)
             snprintf(key, sizeof key, "%s.%s", prefix, c->string);
+        else if (cJSON_IsString(nm) && cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(c, "side")))
+            snprintf(key, sizeof key, "%s[%s side %d]", prefix, nm->valuestring,
+                     cJSON_GetObjectItemCaseSensitive(c, "side")->valueint);
         else if (cJSON_IsString(nm))
             snprintf(key, sizeof key, "%s[%s]", prefix, nm->valuestring);
         else

@@ -164,7 +164,16 @@ static void test_interface_by_region_ids(void **state)
     assert_int_equal(r.boundary_violations, 1);
     assert_int_equal(r.box_negative_halves, 1);
     assert_int_equal(r.nregions, 2);
-    assert_int_equal(r.ninterfaces, 3);
+    /* the interface seen from each side, and each region's outer boundary */
+    assert_int_equal(r.ninterfaces, 4);
+    int sides = 0;
+    for (int32_t i = 0; i < r.ninterfaces; i++)
+        if (r.interfaces[i].region_b != NOF_NONE) {
+            assert_true(r.interfaces[i].side == 1 || r.interfaces[i].side == 2);
+            assert_int_equal(r.interfaces[i].aniso.n, 1);
+            sides |= 1 << r.interfaces[i].side;
+        }
+    assert_int_equal(sides, 6);
     nof_check_report_free(&r);
     nof_mesh_free(m);
 }
