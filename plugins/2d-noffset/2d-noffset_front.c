@@ -878,16 +878,9 @@ static int grow_layer(nf *g, int32_t *grown)
                 continue;
             const double *p = pos(g, e->a), *q = pos(g, e->b), *a = g->img[A].x,
                          *b = g->img[B].x;
-            int convex = g->pr->orient2d(p, q, b) > 0 && g->pr->orient2d(q, b, a) > 0 &&
-                         g->pr->orient2d(b, a, p) > 0 && g->pr->orient2d(a, p, q) > 0;
-            int predicted = 0;
-            if (convex && e->level + 2 <= e->maxlevel) {
-                /* the next layer's images, extrapolated along the growth lines */
-                double f = e->factor;
-                double a2[2] = {a[0] + f * (a[0] - p[0]), a[1] + f * (a[1] - p[1])};
-                double b2[2] = {b[0] + f * (b[0] - q[0]), b[1] + f * (b[1] - q[1])};
-                predicted = (b2[0] - a2[0]) * (b[0] - a[0]) + (b2[1] - a2[1]) * (b[1] - a[1]) <= 0;
-            }
+            int twist = noffset2d_quad_twist(g->pr, p, q, a, b, e->factor,
+                                             e->level + 2 <= e->maxlevel);
+            int convex = twist != NOFFSET2D_TWISTED, predicted = twist == NOFFSET2D_TWIST_NEXT;
             if ((!convex || predicted) && (img_on_wall(g, A) || img_on_wall(g, B))) {
                 /* an image on a wall must stay there: no collapse, the twist stops it */
                 if (!convex)

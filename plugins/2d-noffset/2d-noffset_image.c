@@ -103,3 +103,20 @@ int noffset2d_node_images(const nof_predicates *pr, const double *o, const doubl
     img[0][1] = p[1] + s[1];
     return 1;
 }
+
+int noffset2d_quad_twist(const nof_predicates *pr, const double *p, const double *q,
+                         const double *a, const double *b, double factor, int predict)
+{
+    int convex = pr->orient2d(p, q, b) > 0 && pr->orient2d(q, b, a) > 0 &&
+                 pr->orient2d(b, a, p) > 0 && pr->orient2d(a, p, q) > 0;
+    if (!convex)
+        return NOFFSET2D_TWISTED;
+    if (!predict)
+        return 0;
+    /* the next layer's images, extrapolated along the growth lines */
+    double a2[2] = {a[0] + factor * (a[0] - p[0]), a[1] + factor * (a[1] - p[1])};
+    double b2[2] = {b[0] + factor * (b[0] - q[0]), b[1] + factor * (b[1] - q[1])};
+    return (b2[0] - a2[0]) * (b[0] - a[0]) + (b2[1] - a2[1]) * (b[1] - a[1]) <= 0
+               ? NOFFSET2D_TWIST_NEXT
+               : 0;
+}

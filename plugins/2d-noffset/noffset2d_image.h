@@ -42,4 +42,13 @@ int noffset2d_node_images(const nof_predicates *pr, const double *o, const doubl
                           const double *q, double h1, double h2, int first_layer,
                           double img[3][2]);
 
+/* The local twist test of 3.2.2 (Fig. 3.4) for the quadrilateral p, q (front edge) and
+ * a, b (their images): NOFFSET2D_TWISTED when p, q, b, a is not strictly convex (exact
+ * orientations), NOFFSET2D_TWIST_NEXT when it is but the next layer's images, extrapolated
+ * along the growth lines with the thickness growth `factor`, would cross (predict != 0
+ * asks for that test), else 0. */
+enum { NOFFSET2D_TWISTED = 1, NOFFSET2D_TWIST_NEXT = 2 };
+int noffset2d_quad_twist(const nof_predicates *pr, const double *p, const double *q,
+                         const double *a, const double *b, double factor, int predict);
+
 #endif

@@ -935,15 +935,9 @@ static int grow_layer(rg *g, int32_t *grown)
                 continue;
             const double *p = vxy(g, e->a), *qq = vxy(g, e->b), *a = g->img[A].x,
                          *b = g->img[B].x;
-            int convex = g->pr->orient2d(p, qq, b) > 0 && g->pr->orient2d(qq, b, a) > 0 &&
-                         g->pr->orient2d(b, a, p) > 0 && g->pr->orient2d(a, p, qq) > 0;
-            int predicted = 0;
-            if (convex && e->level + 2 <= e->maxlevel) {
-                double fct = e->factor;
-                double a2[2] = {a[0] + fct * (a[0] - p[0]), a[1] + fct * (a[1] - p[1])};
-                double b2[2] = {b[0] + fct * (b[0] - qq[0]), b[1] + fct * (b[1] - qq[1])};
-                predicted = (b2[0] - a2[0]) * (b[0] - a[0]) + (b2[1] - a2[1]) * (b[1] - a[1]) <= 0;
-            }
+            int twist = noffset2d_quad_twist(g->pr, p, qq, a, b, e->factor,
+                                             e->level + 2 <= e->maxlevel);
+            int convex = twist != NOFFSET2D_TWISTED, predicted = twist == NOFFSET2D_TWIST_NEXT;
             if (!convex || predicted) {
                 if (pinned(g, A) || pinned(g, B)) {
                     /* a point on a wall stays there: a twist stops the edge */
