@@ -31,24 +31,8 @@ if [ -n "${NOF_E2E_2D_SNAPSHOT:-}" ]; then
     mkdir -p "$tmp/snap" && cp -r "$top/$BUILD/bin" "$top/$BUILD/plugins" "$tmp/snap/" || exit 1
     noffset="$tmp/snap/bin/noffset"
 fi
-/usr/bin/python3 "$top/tests/e2e/2d-random-geometry.py" "$tmp" "$first" "$N" || {
-    echo "FAIL 2d-random: geometry generator"
-    exit 1
-}
-fail=0
-start=$(date +%s)
-k=$first
-last=$((first + N))
-while [ "$k" -lt "$last" ]; do
-    if ! timeout 120 "$noffset" run "$top/pipelines/2d-noffset.json" -i "$tmp/gen-$k.poly" \
-        -o "$tmp/gen-$k.msh" --format msh22 --report "$tmp/gen-$k.report.json" -q \
-        >"$tmp/gen-$k.log" 2>&1; then
-        echo "FAIL gen-$k: $(tail -n 1 "$tmp/gen-$k.log")"
-        fail=$((fail + 1))
-    fi
-    k=$((k + 1))
-done
-echo "pipelines: $N geometries in $(( $(date +%s) - start )) s, $fail failed"
+. "$top/tests/e2e/random-cases.shlib"
+random_cases 2d-random "$top/pipelines/2d-noffset.json" "$first" "$N" "$tmp"
 /usr/bin/python3 - "$tmp" "$first" "$N" "$verify" <<'EOF' || fail=$((fail + 1))
 import contextlib, io, json, os, statistics, sys
 tmp, first, n, vdir = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]

@@ -30,24 +30,8 @@ if [ ! -x /usr/bin/python3 ] || [ ! -f "$verify/verify.py" ]; then
 fi
 tmp=$(mktemp -d)
 if [ -n "${NOF_E2E_RECONNECT_KEEP:-}" ]; then echo "work folder: $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
-/usr/bin/python3 "$top/tests/e2e/2d-random-geometry.py" "$tmp" "$first" "$N" || {
-    echo "FAIL reconnect-random: geometry generator"
-    exit 1
-}
-fail=0
-start=$(date +%s)
-k=$first
-last=$((first + N))
-while [ "$k" -lt "$last" ]; do
-    if ! timeout 120 "$noffset" run "$top/pipelines/2d-reconnect.json" -i "$tmp/gen-$k.poly" \
-        -o "$tmp/gen-$k.msh" --format msh22 --report "$tmp/gen-$k.report.json" -q \
-        >"$tmp/gen-$k.log" 2>&1; then
-        echo "FAIL gen-$k: $(tail -n 1 "$tmp/gen-$k.log")"
-        fail=$((fail + 1))
-    fi
-    k=$((k + 1))
-done
-echo "pipelines: $N geometries in $(( $(date +%s) - start )) s, $fail failed"
+. "$top/tests/e2e/random-cases.shlib"
+random_cases reconnect-random "$top/pipelines/2d-reconnect.json" "$first" "$N" "$tmp"
 /usr/bin/python3 - "$tmp" "$first" "$N" "$verify" <<'PYEOF' || fail=$((fail + 1))
 import contextlib, io, json, os, statistics, sys
 tmp, first, n, vdir = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
