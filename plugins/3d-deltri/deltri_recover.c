@@ -1,0 +1,832 @@
+/* The conforming surface recovery of 3d-deltri (thesis 4.3.1), shared with 3d-bmcdt (which
+ * re-runs the Delaunay construction with the constraints as input, thesis 4.3.4).
+ *
+ * The points of the mesh are tetrahedralised in a box `box` times their bounding box; the
+ * surface triangles (the mesh's boundary entities) are recovered as Delaunay faces by
+ * Steiner points ON them (conforming, Shewchuk's approach): a surface triangle that is
+ * missing, or whose equatorial sphere holds one of the two apexes next to it, has its
+ * longest edge bisected; a fold edge (its surface triangles not coplanar) that is missing
+ * or whose diametral sphere holds a vertex around it is bisected.  A bisection splits every
+ * surface triangle at that edge, so the surface stays conforming.  Then every triangle is a
+ * Delaunay face with an empty equatorial sphere and every fold edge has an empty diametral
+ * sphere.  Regions are labelled by flooding from the region points (or, for a mesh without
+ * them, from its elements) without crossing the surface; the outside (and holes) is
+ * removed.  The surface triangles are written back as boundary entities (marker, flags and
+ * input facet kept) with their regions on both sides and locked faces on the elements. */
+#include "deltri_recover.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <noffset/delaunay3d.h>
+
+typedef struct surface {
+    nof_idx *tri;     /* 3 per triangle, dt point ids */
+    int32_t *marker;
+    int32_t *facet;   /* the input facet (bfacet) it lies on */
+    uint32_t *flags;  /* NOF_BF_* of the entity it came from */
+    double *hmax;     /* longest edge allowed (hglob), HUGE_VAL for none */
+    nof_idx n, cap;
+} surface;
+
+typedef struct split_rec {
+    nof_idx a, b, mid; /* edge a < b and its midpoint */
+} split_rec;
+
+typedef struct deltri {
+    const nof_host *h;
+    nof_stage *st;
+    nof_mesh *m;
+    nof_dt3 *dt;
+    nof_idx *dt2mesh; /* dt point id -> mesh point id, NOF_NONE for the box corners */
+    nof_idx ndt, dt2mesh_cap;
+    surface s;
+    int64_t steiner, budget;
+    nof_idx np0; /* input points; the box corners follow them in the triangulation */
+    split_rec *sp; /* edges to bisect in this pass */
+    nof_idx nsp, sp_cap;
+    int use_hglob;
+    /* points whose volume gets a region: the region points, or one point per element of a
+     * mesh without them */
+    const double *seed_xyz;
+    const int32_t *seed_region;
+    nof_idx nseeds;
+} deltri;
+
+static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
+{
+    if (want <= *cap)
+        return 0;
+    nof_idx n = *cap ? *cap : 64;
+    while (n < want)
+        n *= 2;
+    void *q = realloc(*p, (size_t)n * size);
+    if (!q)
+        return NOF_ENOMEM;
+    *p = q;
+    *cap = n;
+    return 0;
+}
+
+static int surf_add(deltri *d, nof_idx a, nof_idx b, nof_idx c, int32_t marker, int32_t facet,
+                    uint32_t flags, double hmax)
+{
+    surface *s = &d->s;
+    if (s->n == s->cap) {
+        nof_idx cap = s->cap;
+        if (grow((void **)&s->tri, &cap, s->n + 1, 3 * sizeof *s->tri))
+            return NOF_ENOMEM;
+        cap = s->cap;
+        if (grow((void **)&s->marker, &cap, s->n + 1, sizeof *s->marker))
+            return NOF_ENOMEM;
+        cap = s->cap;
+        if (grow((void **)&s->facet, &cap, s->n + 1, sizeof *s->facet))
+            return NOF_ENOMEM;
+        cap = s->cap;
+        if (grow((void **)&s->flags, &cap, s->n + 1, sizeof *s->flags))
+            return NOF_ENOMEM;
+        cap = s->cap;
+        if (grow((void **)&s->hmax, &cap, s->n + 1, sizeof *s->hmax))
+            return NOF_ENOMEM;
+        s->cap = cap;
+    }
+    s->tri[3 * s->n] = a;
+    s->tri[3 * s->n + 1] = b;
+    s->tri[3 * s->n + 2] = c;
+    s->hmax[s->n] = hmax;
+    s->facet[s->n] = facet;
+    s->flags[s->n] = flags;
+    s->marker[s->n++] = marker;
+    return 0;
+}
+
+static const double *P(const deltri *d, nof_idx i) { return d->h->dt3->point(d->dt, i); }
+
+static double dist2(const double *p, const double *q)
+{
+    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+           (p[2] - q[2]) * (p[2] - q[2]);
+}
+
+
+/* The apexes of the two tetrahedra at face code `face` (NOF_NONE for a hull side). */
+static void face_apexes(const deltri *d, nof_idx face, nof_idx apex[2])
+{
+    nof_idx v[4], n[4];
+    apex[0] = apex[1] = NOF_NONE;
+    if (d->h->dt3->tet(d->dt, face >> 2, v, n, NULL))
+        return;
+    apex[0] = v[face & 3];
+    nof_idx w[4];
+    if (n[face & 3] != NOF_NONE && !d->h->dt3->tet(d->dt, n[face & 3] >> 2, w, NULL, NULL))
+        apex[1] = w[n[face & 3] & 3];
+}
+
+/* Is the surface triangle i a Delaunay face with an empty equatorial sphere? */
+static int triangle_ok(deltri *d, nof_idx i, int *rc)
+{
+    const nof_idx *t = d->s.tri + 3 * i;
+    nof_idx face;
+    *rc = d->h->dt3->find_face(d->dt, t[0], t[1], t[2], &face);
+    if (*rc || face == NOF_NONE)
+        return 0;
+    nof_idx apex[2];
+    face_apexes(d, face, apex);
+    for (int k = 0; k < 2; k++)
+        if (apex[k] != NOF_NONE &&
+            d->h->pred->in_equatorial(P(d, t[0]), P(d, t[1]), P(d, t[2]), P(d, apex[k])) > 0)
+            return 0;
+    return 1;
+}
+
+/* Is edge ab a Delaunay edge with no vertex of the tetrahedra around it strictly inside
+ * its diametral sphere? */
+static int edge_ok(deltri *d, nof_idx a, nof_idx b, int *rc)
+{
+    nof_idx t0;
+    *rc = d->h->dt3->find_edge(d->dt, a, b, &t0);
+    if (*rc || t0 == NOF_NONE)
+        return 0;
+    /* turn around the edge */
+    nof_idx t = t0, prev = NOF_NONE;
+    for (int guard = 0; guard < 100000; guard++) {
+        nof_idx v[4], n[4];
+        if (d->h->dt3->tet(d->dt, t, v, n, NULL))
+            return 1; /* a hull side: the box corners are far away */
+        int next = -1;
+        for (int i = 0; i < 4; i++) {
+            if (v[i] == a || v[i] == b)
+                continue;
+            if (d->h->pred->in_diametral(3, P(d, a), P(d, b), P(d, v[i])) > 0)
+                return 0;
+            /* leave across the face opposite v[i] that does not lead back */
+            if (n[i] != NOF_NONE && (n[i] >> 2) != prev && next < 0)
+                next = i;
+        }
+        if (next < 0 || n[next] == NOF_NONE)
+            return 1;
+        prev = t;
+        t = n[next] >> 2;
+        if (t == t0)
+            return 1;
+    }
+    return 1;
+}
+
+static int queue_split(deltri *d, nof_idx a, nof_idx b)
+{
+    if (grow((void **)&d->sp, &d->sp_cap, d->nsp + 1, sizeof *d->sp))
+        return d->h->fail(d->st, NOF_ENOMEM, "out of memory");
+    d->sp[d->nsp++] = (split_rec){a < b ? a : b, a < b ? b : a, NOF_NONE};
+    return 0;
+}
+
+static int cmp_split(const void *x, const void *y)
+{
+    const split_rec *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    return p->b < q->b ? -1 : p->b > q->b;
+}
+
+static nof_idx split_mid(const deltri *d, nof_idx a, nof_idx b)
+{
+    split_rec k = {a < b ? a : b, a < b ? b : a, 0};
+    const split_rec *r = bsearch(&k, d->sp, (size_t)d->nsp, sizeof *d->sp, cmp_split);
+    return r ? r->mid : NOF_NONE;
+}
+
+/* Bisects the queued edges: their midpoints go into the triangulation (one batch) and the
+ * mesh, and every surface triangle is split at its bisected edges, longest first, so that
+ * triangles sharing an edge are split alike and the surface stays conforming. */
+static int apply_splits(deltri *d)
+{
+    const nof_host *h = d->h;
+    qsort(d->sp, (size_t)d->nsp, sizeof *d->sp, cmp_split);
+    nof_idx n = 0;
+    for (nof_idx i = 0; i < d->nsp; i++)
+        if (n == 0 || cmp_split(&d->sp[i], &d->sp[n - 1]))
+            d->sp[n++] = d->sp[i];
+    d->nsp = n;
+    if (d->steiner + n > d->budget)
+        return h->fail(d->st, NOF_EALGO, "boundary recovery needs more than maxsteiner = %lld "
+                       "Steiner points", (long long)d->budget);
+    double *x = malloc(3 * (size_t)n * sizeof *x);
+    nof_idx *merged = malloc((size_t)n * sizeof *merged);
+    int rc = x && merged ? 0 : NOF_ENOMEM;
+    for (nof_idx i = 0; i < n && !rc; i++) {
+        const double *pa = P(d, d->sp[i].a), *pb = P(d, d->sp[i].b);
+        for (int k = 0; k < 3; k++) /* equal coordinates stay exact (axis-aligned facets) */
+            x[3 * i + k] = pa[k] == pb[k] ? pa[k] : 0.5 * (pa[k] + pb[k]);
+    }
+    nof_idx id0 = h->dt3->npoints(d->dt);
+    if (!rc && (rc = h->dt3->insert_points(d->dt, x, n, merged)))
+        rc = h->fail(d->st, rc, "%s", h->dt3->error(d->dt));
+    if (!rc && grow((void **)&d->dt2mesh, &d->dt2mesh_cap, id0 + n, sizeof *d->dt2mesh))
+        rc = NOF_ENOMEM;
+    for (nof_idx i = 0; i < n && !rc; i++) {
+        if (merged[i] != id0 + i) {
+            rc = h->fail(d->st, NOF_EGEOM, "the midpoint of edge (%d, %d) coincides with a point",
+                         (int)d->sp[i].a, (int)d->sp[i].b);
+            break;
+        }
+        nof_idx mid;
+        if (h->mesh_add_point(d->m, x + 3 * i, NOF_LAYER_NONE, NOF_NONE,
+                              NOF_PF_BOUNDARY | NOF_PF_STEINER, &mid))
+            rc = NOF_ENOMEM;
+        d->dt2mesh[id0 + i] = mid;
+        d->sp[i].mid = id0 + i;
+    }
+    free(x);
+    free(merged);
+    if (rc == NOF_ENOMEM)
+        return h->fail(d->st, NOF_ENOMEM, "out of memory");
+    if (rc)
+        return rc;
+    d->steiner += n;
+    nof_idx n0 = d->s.n;
+    for (nof_idx i0 = 0; i0 < n0; i0++) {
+        nof_idx stack[64], top = 0;
+        stack[top++] = i0;
+        while (top) {
+            nof_idx i = stack[--top];
+            nof_idx *t = d->s.tri + 3 * i;
+            int best = -1;
+            double bl = -1;
+            for (int k = 0; k < 3; k++)
+                if (split_mid(d, t[k], t[(k + 1) % 3]) != NOF_NONE) {
+                    double l = dist2(P(d, t[k]), P(d, t[(k + 1) % 3]));
+                    if (l > bl) {
+                        bl = l;
+                        best = k;
+                    }
+                }
+            if (best < 0)
+                continue;
+            nof_idx u = t[best], w = t[(best + 1) % 3], o = t[(best + 2) % 3];
+            nof_idx mid = split_mid(d, u, w);
+            t[0] = u;
+            t[1] = mid;
+            t[2] = o;
+            nof_idx j = d->s.n;
+            if (surf_add(d, mid, w, o, d->s.marker[i], d->s.facet[i], d->s.flags[i], d->s.hmax[i]))
+                return h->fail(d->st, NOF_ENOMEM, "out of memory");
+            if (top + 2 > 64)
+                return h->fail(d->st, NOF_EALGO, "surface subdivision too deep");
+            stack[top++] = i;
+            stack[top++] = j;
+        }
+    }
+    d->nsp = 0;
+    return 0;
+}
+
+static nof_idx longest_edge(const deltri *d, const nof_idx *t)
+{
+    int best = 0;
+    double bl = -1;
+    for (int k = 0; k < 3; k++) {
+        const double *p = P(d, t[k]), *q = P(d, t[(k + 1) % 3]);
+        double l = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                   (p[2] - q[2]) * (p[2] - q[2]);
+        if (l > bl) {
+            bl = l;
+            best = k;
+        }
+    }
+    return best;
+}
+
+typedef struct edge_rec {
+    nof_idx a, b, tri;
+} edge_rec;
+
+static int cmp_edge(const void *x, const void *y)
+{
+    const edge_rec *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    if (p->b != q->b)
+        return p->b < q->b ? -1 : 1;
+    return p->tri < q->tri ? -1 : p->tri > q->tri;
+}
+
+static edge_rec *surface_edges(deltri *d, size_t *ne)
+{
+    nof_idx n = d->s.n;
+    edge_rec *e = malloc(3 * (size_t)(n ? n : 1) * sizeof *e);
+    if (!e)
+        return NULL;
+    for (nof_idx i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++) {
+            nof_idx a = d->s.tri[3 * i + k], b = d->s.tri[3 * i + (k + 1) % 3];
+            e[3 * i + k] = (edge_rec){a < b ? a : b, a < b ? b : a, i};
+        }
+    *ne = 3 * (size_t)n;
+    qsort(e, *ne, sizeof *e, cmp_edge);
+    return e;
+}
+
+static nof_idx third_vertex(const nof_idx *t, nof_idx a, nof_idx b)
+{
+    for (int k = 0; k < 3; k++)
+        if (t[k] != a && t[k] != b)
+            return t[k];
+    return NOF_NONE;
+}
+
+/* Sides of c and e with respect to line ab, in the plane of the coplanar points a, b, c,
+ * e: decided in the coordinate projection where abc is not degenerate. */
+static int opposite_in_plane(const deltri *d, nof_idx a, nof_idx b, nof_idx c, nof_idx e)
+{
+    static const int axes[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+    for (int k = 0; k < 3; k++) {
+        int x = axes[k][0], y = axes[k][1];
+        double A[2] = {P(d, a)[x], P(d, a)[y]}, B[2] = {P(d, b)[x], P(d, b)[y]},
+               C[2] = {P(d, c)[x], P(d, c)[y]}, E[2] = {P(d, e)[x], P(d, e)[y]};
+        double oc = d->h->pred->orient2d(A, B, C);
+        if (oc == 0)
+            continue;
+        double oe = d->h->pred->orient2d(A, B, E);
+        return (oc > 0 && oe < 0) || (oc < 0 && oe > 0);
+    }
+    return 0;
+}
+
+/* Coplanarity of the two triangles at edge ab (third vertices c and x): 2 exactly, 1 up to
+ * the rounding of a facet written as planar (the file format only promises 1e-12 of the
+ * facet's size; the boundary triangles do not say which facet they came from), 0 not. */
+static int coplanar_pair(const deltri *d, nof_idx a, nof_idx b, nof_idx c, nof_idx x)
+{
+    double o = d->h->pred->orient3d(P(d, a), P(d, b), P(d, c), P(d, x));
+    if (o == 0)
+        return 2;
+    double l = fmax(fmax(dist2(P(d, a), P(d, b)), dist2(P(d, a), P(d, c))),
+                    fmax(dist2(P(d, a), P(d, x)), dist2(P(d, b), P(d, x))));
+    return fabs(o) <= 1e-10 * l * sqrt(l) ? 1 : 0;
+}
+
+/* An edge between exactly two coplanar surface triangles of one marker is a diagonal of a
+ * planar patch: it may be flipped.  Every other edge (fold, marker change, border, three
+ * or more triangles) is a constraint of the surface.  Returns the coplanarity (2 exact,
+ * 1 facet rounding) of a flippable edge, 0 for a constraint. */
+static int flippable(const deltri *d, const edge_rec *e, size_t i, size_t j)
+{
+    if (j - i != 2 || d->s.marker[e[i].tri] != d->s.marker[e[i + 1].tri])
+        return 0;
+    const nof_idx *t0 = d->s.tri + 3 * e[i].tri, *t1 = d->s.tri + 3 * e[i + 1].tri;
+    return coplanar_pair(d, e[i].a, e[i].b, third_vertex(t0, e[i].a, e[i].b),
+                         third_vertex(t1, e[i].a, e[i].b));
+}
+
+/* Lawson flips in the planar patches until every diagonal is Delaunay in its plane. */
+static int flip_surface(deltri *d)
+{
+    for (int flipped = 1; flipped;) {
+        flipped = 0;
+        size_t ne;
+        edge_rec *e = surface_edges(d, &ne);
+        uint8_t *touched = calloc((size_t)(d->s.n ? d->s.n : 1), 1);
+        if (!e || !touched) {
+            free(e);
+            free(touched);
+            return d->h->fail(d->st, NOF_ENOMEM, "out of memory");
+        }
+        for (size_t i = 0; i < ne;) {
+            size_t j = i + 1;
+            while (j < ne && e[j].a == e[i].a && e[j].b == e[i].b)
+                j++;
+            if (flippable(d, e, i, j) && !touched[e[i].tri] && !touched[e[i + 1].tri]) {
+                nof_idx *t0 = d->s.tri + 3 * e[i].tri, *t1 = d->s.tri + 3 * e[i + 1].tri;
+                /* t0 = (a, b, c) with the shared edge running a -> b in it */
+                int k = 0;
+                while (!((t0[k] == e[i].a || t0[k] == e[i].b) &&
+                         (t0[(k + 1) % 3] == e[i].a || t0[(k + 1) % 3] == e[i].b)))
+                    k++;
+                nof_idx a = t0[k], b = t0[(k + 1) % 3], c = t0[(k + 2) % 3];
+                nof_idx x = third_vertex(t1, a, b);
+                if (d->h->pred->in_equatorial(P(d, a), P(d, b), P(d, c), P(d, x)) > 0 &&
+                    opposite_in_plane(d, a, b, c, x) && opposite_in_plane(d, c, x, a, b)) {
+                    t0[0] = c, t0[1] = a, t0[2] = x;
+                    t1[0] = x, t1[1] = b, t1[2] = c;
+                    touched[e[i].tri] = touched[e[i + 1].tri] = 1;
+                    flipped = 1;
+                }
+            }
+            i = j;
+        }
+        free(e);
+        free(touched);
+    }
+    return 0;
+}
+
+/* One pass over the constraint edges of the surface: bisects those that are missing or
+ * whose diametral sphere holds a vertex. */
+static int fold_pass(deltri *d, int *changed)
+{
+    size_t ne;
+    edge_rec *e = surface_edges(d, &ne);
+    if (!e)
+        return d->h->fail(d->st, NOF_ENOMEM, "out of memory");
+    int rc = 0;
+    for (size_t i = 0; i < ne && !rc;) {
+        size_t j = i + 1;
+        while (j < ne && e[j].a == e[i].a && e[j].b == e[i].b)
+            j++;
+        /* a constraint edge, or a diagonal that is not exactly flat (a feature edge of the
+         * BMCDT all the same) */
+        if (flippable(d, e, i, j) != 2 && !edge_ok(d, e[i].a, e[i].b, &rc) && !rc) {
+            rc = queue_split(d, e[i].a, e[i].b);
+            *changed = 1;
+        }
+        i = j;
+    }
+    free(e);
+    return rc;
+}
+
+/* The boundary-grid edge length hglob at a marker between regions left and right (the
+ * sizing of the pipeline or of the geometry's sidecar; capped by the regions'
+ * maxedgelength when they are known); with use_hglob off, no limit. */
+static double hglob(deltri *d, int32_t marker, int32_t left, int32_t right)
+{
+    if (!d->use_hglob)
+        return HUGE_VAL;
+    nof_boundary_sizing bs;
+    if (d->h->sizing_boundary(d->st, marker, left, right, NOF_NONE, &bs) || !(bs.hglob > 0))
+        return HUGE_VAL;
+    return bs.hglob;
+}
+
+static int recover(deltri *d)
+{
+    for (int changed = 1, pass = 0; changed; pass++) {
+        changed = 0;
+        d->h->log(d->st, NOF_LOG_DEBUG, "recovery pass %d: %d surface triangles, %lld Steiner "
+                  "points", pass, (int)d->s.n, (long long)d->steiner);
+        int rc = flip_surface(d);
+        if (!rc)
+            rc = fold_pass(d, &changed);
+        for (nof_idx i = 0; i < d->s.n && !rc; i++) {
+            const nof_idx *t = d->s.tri + 3 * i;
+            int k = (int)longest_edge(d, t);
+            double h = d->s.hmax[i];
+            int too_long = dist2(P(d, t[k]), P(d, t[(k + 1) % 3])) > h * h;
+            if (!too_long && triangle_ok(d, i, &rc))
+                continue;
+            if (rc)
+                return d->h->fail(d->st, rc, "%s", d->h->dt3->error(d->dt));
+            rc = queue_split(d, t[k], t[(k + 1) % 3]);
+            changed = 1;
+        }
+        if (!rc && changed)
+            rc = apply_splits(d);
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+typedef struct face_key {
+    nof_idx v[3];
+    nof_idx tri;
+} face_key;
+
+static int cmp_face(const void *x, const void *y)
+{
+    const face_key *p = x, *q = y;
+    for (int i = 0; i < 3; i++)
+        if (p->v[i] != q->v[i])
+            return p->v[i] < q->v[i] ? -1 : 1;
+    return 0;
+}
+
+static void sort3(nof_idx *v)
+{
+    if (v[0] > v[1]) { nof_idx t = v[0]; v[0] = v[1]; v[1] = t; }
+    if (v[1] > v[2]) { nof_idx t = v[1]; v[1] = v[2]; v[2] = t; }
+    if (v[0] > v[1]) { nof_idx t = v[0]; v[0] = v[1]; v[1] = t; }
+}
+
+/* The surface triangle with vertices a, b, c (any order), or NOF_NONE. */
+static nof_idx surface_lookup(const face_key *keys, nof_idx n, nof_idx a, nof_idx b, nof_idx c)
+{
+    face_key k = {{a, b, c}, 0};
+    sort3(k.v);
+    const face_key *f = bsearch(&k, keys, (size_t)n, sizeof *keys, cmp_face);
+    return f ? f->tri : NOF_NONE;
+}
+
+#define UNSET_REGION INT32_MIN
+
+/* Regions by flooding from the region points without crossing the surface: *reg_out
+ * (per slot, UNSET_REGION outside) and *keys_out (the sorted surface triangles), both
+ * allocated here. */
+static int label(deltri *d, int32_t **reg_out, face_key **keys_out)
+{
+    const nof_host *h = d->h;
+    nof_idx nslots = h->dt3->tet_slots(d->dt), ns = d->s.n;
+    int32_t *reg = malloc((size_t)(nslots ? nslots : 1) * sizeof *reg);
+    nof_idx *stack = malloc((size_t)(nslots ? nslots : 1) * sizeof *stack);
+    face_key *keys = malloc((size_t)(ns ? ns : 1) * sizeof *keys);
+    int rc = 0;
+    *reg_out = NULL;
+    *keys_out = NULL;
+    if (!reg || !stack || !keys) {
+        rc = h->fail(d->st, NOF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (nof_idx i = 0; i < ns; i++) {
+        memcpy(keys[i].v, d->s.tri + 3 * i, sizeof keys[i].v);
+        sort3(keys[i].v);
+        keys[i].tri = i;
+    }
+    qsort(keys, (size_t)ns, sizeof *keys, cmp_face);
+    const int32_t unset = UNSET_REGION;
+    for (nof_idx t = 0; t < nslots; t++)
+        reg[t] = unset;
+    for (nof_idx k = 0; k < d->nseeds && !rc; k++) {
+        nof_idx t;
+        int32_t r = d->seed_region[k];
+        if (h->dt3->locate(d->dt, d->seed_xyz + 3 * k, &t)) {
+            rc = h->fail(d->st, NOF_EGEOM, "region point %d: %s", (int)k, h->dt3->error(d->dt));
+            break;
+        }
+        if (reg[t] == r)
+            continue;
+        if (reg[t] != unset) {
+            rc = h->fail(d->st, NOF_EGEOM, "region points %d and another lie in one closed "
+                         "volume (regions %d and %d)", (int)k, (int)reg[t], (int)r);
+            break;
+        }
+        nof_idx top = 0;
+        reg[t] = r;
+        stack[top++] = t;
+        while (top && !rc) {
+            nof_idx u = stack[--top], v[4], n[4];
+            h->dt3->tet(d->dt, u, v, n, NULL);
+            for (int f = 0; f < 4; f++) {
+                if (n[f] == NOF_NONE)
+                    continue;
+                nof_idx w[3], q = 0;
+                for (int i = 0; i < 4; i++)
+                    if (i != f)
+                        w[q++] = v[i];
+                if (surface_lookup(keys, ns, w[0], w[1], w[2]) != NOF_NONE)
+                    continue;
+                nof_idx nt = n[f] >> 2;
+                if (reg[nt] == r)
+                    continue;
+                if (reg[nt] != unset) {
+                    rc = h->fail(d->st, NOF_EGEOM, "regions %d and %d are not separated by the "
+                                 "surface", (int)reg[nt], (int)r);
+                    break;
+                }
+                reg[nt] = r;
+                stack[top++] = nt;
+            }
+        }
+    }
+done:
+    free(stack);
+    if (rc) {
+        free(reg);
+        free(keys);
+        return rc;
+    }
+    *reg_out = reg;
+    *keys_out = keys;
+    return 0;
+}
+
+/* Regions on the normal side and the other side of surface triangle i. */
+static int triangle_sides(deltri *d, const int32_t *reg, nof_idx i, int32_t side[2])
+{
+    const nof_host *h = d->h;
+    const nof_idx *t = d->s.tri + 3 * i;
+    nof_idx face, apex[2];
+    side[0] = side[1] = NOF_NONE;
+    if (h->dt3->find_face(d->dt, t[0], t[1], t[2], &face) || face == NOF_NONE)
+        return h->fail(d->st, NOF_EALGO, "surface triangle %d was lost", (int)i);
+    face_apexes(d, face, apex);
+    nof_idx slots[2] = {face >> 2, NOF_NONE};
+    nof_idx v[4], n[4];
+    h->dt3->tet(d->dt, face >> 2, v, n, NULL);
+    slots[1] = n[face & 3] == NOF_NONE ? NOF_NONE : n[face & 3] >> 2;
+    for (int k = 0; k < 2; k++) {
+        if (apex[k] == NOF_NONE || slots[k] == NOF_NONE)
+            continue;
+        int32_t r = reg[slots[k]] == UNSET_REGION ? NOF_NONE : reg[slots[k]];
+        double o = h->pred->orient3d(P(d, t[0]), P(d, t[1]), P(d, t[2]), P(d, apex[k]));
+        side[o < 0 ? 0 : 1] = r;
+    }
+    return 0;
+}
+
+/* The labelled tetrahedra, the surface triangles with their regions and the locked
+ * faces written into the mesh. */
+static int write_mesh(deltri *d, const int32_t *reg, const face_key *keys)
+{
+    const nof_host *h = d->h;
+    nof_mesh *m = d->m;
+    nof_idx nslots = h->dt3->tet_slots(d->dt), ns = d->s.n;
+    const int32_t unset = UNSET_REGION;
+    int rc = 0;
+    h->mesh_clear_elements(m);
+    for (nof_idx t = 0; t < nslots && !rc; t++) {
+        nof_idx v[4];
+        if (h->dt3->tet(d->dt, t, v, NULL, NULL) || reg[t] == unset || reg[t] == NOF_NONE)
+            continue;
+        nof_idx e[4];
+        for (int i = 0; i < 4; i++)
+            e[i] = d->dt2mesh[v[i]];
+        if (e[0] == NOF_NONE || e[1] == NOF_NONE || e[2] == NOF_NONE || e[3] == NOF_NONE) {
+            rc = h->fail(d->st, NOF_EGEOM, "region %d reaches the enclosing box: the surface is "
+                         "not closed", (int)reg[t]);
+            break;
+        }
+        if (h->mesh_add_element(m, e, reg[t], NULL))
+            rc = h->fail(d->st, NOF_ENOMEM, "out of memory");
+    }
+    if (rc)
+        return rc;
+    /* boundary entities: the surface triangles with the regions on both sides */
+    m->nb = 0;
+    for (nof_idx i = 0; i < ns && !rc; i++) {
+        const nof_idx *t = d->s.tri + 3 * i;
+        int32_t side[2];
+        if ((rc = triangle_sides(d, reg, i, side)))
+            break;
+        nof_idx bv[3] = {d->dt2mesh[t[0]], d->dt2mesh[t[1]], d->dt2mesh[t[2]]};
+        nof_idx j;
+        if (h->mesh_add_boundary(m, bv, d->s.marker[i], side[0], side[1], d->s.flags[i], &j))
+            rc = h->fail(d->st, NOF_ENOMEM, "out of memory");
+        else
+            m->bfacet[j] = d->s.facet[i];
+    }
+    if (rc)
+        return rc;
+    if ((rc = h->mesh_build_adjacency(m)))
+        rc = h->fail(d->st, rc, "the tetrahedra do not form a valid mesh");
+    /* the surface faces are constraints for the stages after this one (mesh ids below
+     * np0 are triangulation ids, later ones are shifted by the 8 box corners) */
+    for (nof_idx e = 0; e < m->ne && !rc; e++)
+        for (int f = 0; f < 4; f++) {
+            nof_idx w[3], q = 0;
+            for (int i = 0; i < 4; i++)
+                if (i != f) {
+                    nof_idx id = m->elem[4 * e + i];
+                    w[q++] = id < d->np0 ? id : id + 8;
+                }
+            if (surface_lookup(keys, ns, w[0], w[1], w[2]) != NOF_NONE)
+                m->elock[e] |= 1u << f;
+        }
+    return rc;
+}
+
+/* Recovery, labelling, and again while the regions now known on both sides of surface
+ * triangles lower their hglob (the maxedgelength caps) below their edges. */
+static int recover_and_label(deltri *d, int32_t **reg, face_key **keys)
+{
+    for (int round = 0;; round++) {
+        int rc = recover(d);
+        if (!rc)
+            rc = label(d, reg, keys);
+        if (rc || !d->use_hglob || round == 8)
+            return rc;
+        int more = 0;
+        for (nof_idx i = 0; i < d->s.n && !rc; i++) {
+            int32_t side[2];
+            if ((rc = triangle_sides(d, *reg, i, side)))
+                break;
+            double hm = hglob(d, d->s.marker[i], side[0], side[1]);
+            if (hm < d->s.hmax[i])
+                d->s.hmax[i] = hm;
+            const nof_idx *t = d->s.tri + 3 * i;
+            int k = (int)longest_edge(d, t);
+            if (dist2(P(d, t[k]), P(d, t[(k + 1) % 3])) > d->s.hmax[i] * d->s.hmax[i])
+                more = 1;
+        }
+        if (rc || !more)
+            return rc;
+        free(*reg);
+        free(*keys);
+        *reg = NULL;
+        *keys = NULL;
+    }
+}
+
+
+/* One point inside every element (its centroid) with the element's region: the seeds of a
+ * mesh read without region points. */
+static int element_seeds(const nof_mesh *m, double **xyz, int32_t **region)
+{
+    *xyz = malloc(3 * (size_t)(m->ne ? m->ne : 1) * sizeof **xyz);
+    *region = malloc((size_t)(m->ne ? m->ne : 1) * sizeof **region);
+    if (!*xyz || !*region)
+        return NOF_ENOMEM;
+    for (nof_idx e = 0; e < m->ne; e++) {
+        for (int k = 0; k < 3; k++) {
+            double s = 0;
+            for (int i = 0; i < 4; i++)
+                s += m->xyz[3 * m->elem[4 * e + i] + k];
+            (*xyz)[3 * e + k] = 0.25 * s;
+        }
+        (*region)[e] = m->eregion[e];
+    }
+    return 0;
+}
+
+int nof3d_recover_surface(const nof_host *h, nof_stage *st, nof_mesh *m,
+                          const nof3d_recover_options *opt, nof3d_recover_result *res)
+{
+    nof_dt3 *dt = h->dt3->create();
+    if (!dt)
+        return h->fail(st, NOF_ENOMEM, "out of memory");
+    deltri d = {.h = h, .st = st, .m = m, .dt = dt, .budget = opt->maxsteiner, .np0 = m->np,
+                .use_hglob = opt->use_hglob, .seed_xyz = m->seed_xyz,
+                .seed_region = m->seed_region, .nseeds = m->nseeds};
+    double *own_seed_xyz = NULL;
+    int32_t *own_seed_region = NULL;
+    nof_idx *merged = NULL;
+    int rc = 0;
+    if (m->nseeds == 0 && m->ne > 0) {
+        if (element_seeds(m, &own_seed_xyz, &own_seed_region)) {
+            rc = h->fail(st, NOF_ENOMEM, "out of memory");
+            goto out;
+        }
+        d.seed_xyz = own_seed_xyz;
+        d.seed_region = own_seed_region;
+        d.nseeds = m->ne;
+    }
+    /* the points, then the corners of the enclosing box */
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (nof_idx i = 0; i < m->np; i++)
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], m->xyz[3 * i + k]);
+            hi[k] = fmax(hi[k], m->xyz[3 * i + k]);
+        }
+    double corners[24];
+    for (int c = 0; c < 8; c++)
+        for (int k = 0; k < 3; k++) {
+            double mid = 0.5 * (lo[k] + hi[k]), half = 0.5 * opt->box * (hi[k] - lo[k]);
+            if (!(half > 0))
+                half = 1;
+            corners[3 * c + k] = (c >> k) & 1 ? mid + half : mid - half;
+        }
+    merged = malloc((size_t)(m->np ? m->np : 1) * sizeof *merged);
+    rc = merged ? 0 : NOF_ENOMEM;
+    if (!rc)
+        rc = h->dt3->insert_points(dt, m->xyz, m->np, merged);
+    if (!rc)
+        rc = h->dt3->insert_points(dt, corners, 8, NULL);
+    if (rc) {
+        rc = h->fail(st, rc, "%s", rc == NOF_ENOMEM ? "out of memory" : h->dt3->error(dt));
+        goto out;
+    }
+    for (nof_idx i = 0; i < m->np; i++)
+        if (merged[i] != i) {
+            rc = h->fail(st, NOF_EGEOM, "points %d and %d coincide", (int)merged[i], (int)i);
+            goto out;
+        }
+    if (grow((void **)&d.dt2mesh, &d.dt2mesh_cap, m->np + 8, sizeof *d.dt2mesh)) {
+        rc = h->fail(st, NOF_ENOMEM, "out of memory");
+        goto out;
+    }
+    for (nof_idx i = 0; i < m->np; i++)
+        d.dt2mesh[i] = i;
+    for (int c = 0; c < 8; c++)
+        d.dt2mesh[m->np + c] = NOF_NONE;
+    for (nof_idx j = 0; j < m->nb && !rc; j++)
+        rc = surf_add(&d, m->bverts[3 * j], m->bverts[3 * j + 1], m->bverts[3 * j + 2],
+                      m->bmarker[j], m->bfacet[j], m->bflags[j],
+                      hglob(&d, m->bmarker[j], NOF_NONE, NOF_NONE));
+    if (rc) {
+        rc = h->fail(st, NOF_ENOMEM, "out of memory");
+        goto out;
+    }
+    int32_t *reg = NULL;
+    face_key *keys = NULL;
+    rc = recover_and_label(&d, &reg, &keys);
+    if (!rc)
+        rc = write_mesh(&d, reg, keys);
+    free(reg);
+    free(keys);
+    if (!rc && res)
+        res->steiner = d.steiner;
+out:
+    free(merged);
+    free(own_seed_xyz);
+    free(own_seed_region);
+    free(d.dt2mesh);
+    free(d.s.tri);
+    free(d.s.marker);
+    free(d.s.facet);
+    free(d.s.flags);
+    free(d.s.hmax);
+    free(d.sp);
+    h->dt3->destroy(dt);
+    return rc;
+}
