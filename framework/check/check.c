@@ -39,10 +39,46 @@ int chk_offender(chk_ctx *c, nof_check_offender **list, int32_t *n,
     return 0;
 }
 
+/* The k-th smallest of v[lo..hi] moved to v[k] (v[lo..k) no larger, v(k..hi] no smaller):
+ * quickselect with three-way partitions, so runs of equal values (common in the
+ * anisotropy figures) cost nothing; the pivot is the median of three, and a range that
+ * does not shrink in 64 rounds is sorted instead (linear time in practice, never
+ * quadratic). */
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
+}
+
+static void select_kth(double *v, int64_t lo, int64_t hi, int64_t k)
+{
+    for (int rounds = 0; lo < hi; rounds++) {
+        if (rounds == 64) { /* pivots keep failing (adversarial order): sort the rest */
+            qsort(v + lo, (size_t)(hi - lo + 1), sizeof *v, cmp_double);
+            return;
+        }
+        double a = v[lo], b = v[lo + (hi - lo) / 2], c = v[hi];
+        double p = a < b ? (b < c ? b : (a < c ? c : a)) : (a < c ? a : (b < c ? c : b));
+        int64_t lt = lo, i = lo, gt = hi; /* v[lo..lt) < p, v[lt..i) == p, v(gt..hi] > p */
+        while (i <= gt) {
+            double x = v[i];
+            if (x < p) {
+                v[i++] = v[lt];
+                v[lt++] = x;
+            } else if (x > p) {
+                v[i] = v[gt];
+                v[gt--] = x;
+            } else {
+                i++;
+            }
+        }
+        if (k < lt)
+            hi = lt - 1;
+        else if (k > gt)
+            lo = gt + 1;
+        else
+            return;
+    }
 }
 
 void chk_stats(double *v, int64_t n, nof_check_stats *s)
@@ -53,12 +89,25 @@ void chk_stats(double *v, int64_t n, nof_check_stats *s)
         s->min = s->p10 = s->median = s->p90 = s->max = NAN;
         return;
     }
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    int64_t i10 = (int64_t)floor(0.1 * (double)(n - 1) + 0.5);
+    int64_t i50 = (int64_t)floor(0.5 * (double)(n - 1) + 0.5);
+    int64_t i90 = (int64_t)floor(0.9 * (double)(n - 1) + 0.5);
+    /* each selection splits the range the next one searches, which leaves out the
+     * positions already placed */
+    select_kth(v, 0, n - 1, i50);
+    if (i10 < i50)
+        select_kth(v, 0, i50 - 1, i10);
+    if (i90 > i50)
+        select_kth(v, i50 + 1, n - 1, i90);
+    if (i10 > 0)
+        select_kth(v, 0, i10 - 1, 0);
+    if (i90 < n - 1)
+        select_kth(v, i90 + 1, n - 1, n - 1);
     s->min = v[0];
     s->max = v[n - 1];
-    s->p10 = v[(int64_t)floor(0.1 * (double)(n - 1) + 0.5)];
-    s->median = v[(int64_t)floor(0.5 * (double)(n - 1) + 0.5)];
-    s->p90 = v[(int64_t)floor(0.9 * (double)(n - 1) + 0.5)];
+    s->p10 = v[i10];
+    s->median = v[i50];
+    s->p90 = v[i90];
 }
 
 /* ---- splitting cells ------------------------------------------------------------------ */
@@ -234,13 +283,16 @@ static int cmp_key(const nof_idx *a, const nof_idx *b)
     return 0;
 }
 
+/* (key, tf) order of the facet records */
+static int rec_less(const facet_rec *x, const facet_rec *y)
+{
+    int k = cmp_key(x->v, y->v);
+    return k ? k < 0 : x->tf < y->tf;
+}
+
 static int cmp_rec(const void *a, const void *b)
 {
-    const facet_rec *x = a, *y = b;
-    int k = cmp_key(x->v, y->v);
-    if (k)
-        return k;
-    return (x->tf > y->tf) - (x->tf < y->tf);
+    return rec_less(a, b) ? -1 : rec_less(b, a);
 }
 
 static void sort_key(nof_idx *v, int n)
@@ -279,9 +331,20 @@ static int build_facets(chk_ctx *c)
         free(rec);
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     }
+    /* sorted by (key, tf) in linear time: a counting sort on the smallest vertex (stable,
+     * so each bucket is in tf order), then each bucket (the facets at one vertex, a
+     * handful unless the vertex is a fan's centre) by insertion or by qsort */
+    int64_t *bucket = calloc((size_t)c->np + 2, sizeof *bucket);
+    facet_rec *tmp = malloc((nrec + 1) * sizeof *tmp);
+    if (!bucket || !tmp) {
+        free(bucket);
+        free(tmp);
+        free(rec);
+        return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
+    }
     for (int64_t t = 0; t < c->nt; t++)
         for (int f = 0; f < nv; f++) {
-            facet_rec *r = &rec[t * nv + f];
+            facet_rec *r = &tmp[t * nv + f];
             int q = 0;
             for (int k = 0; k < nv; k++)
                 if (k != f)
@@ -290,8 +353,27 @@ static int build_facets(chk_ctx *c)
                 r->v[2] = NOF_NONE;
             sort_key(r->v, d);
             r->tf = t * nv + f;
+            bucket[r->v[0] + 1]++;
         }
-    qsort(rec, nrec, sizeof *rec, cmp_rec);
+    for (nof_idx p = 0; p < c->np; p++)
+        bucket[p + 1] += bucket[p];
+    for (size_t i = 0; i < nrec; i++)
+        rec[bucket[tmp[i].v[0]]++] = tmp[i];
+    free(tmp);
+    for (size_t lo = 0, p = 0; p < (size_t)c->np; p++) { /* bucket[p]: end of bucket p */
+        size_t hi = (size_t)bucket[p];
+        if (hi - lo > 32)
+            qsort(rec + lo, hi - lo, sizeof *rec, cmp_rec);
+        for (size_t i = lo + 1; i < hi && hi - lo <= 32; i++) {
+            facet_rec x = rec[i];
+            size_t j = i;
+            for (; j > lo && rec_less(&x, &rec[j - 1]); j--)
+                rec[j] = rec[j - 1];
+            rec[j] = x;
+        }
+        lo = hi;
+    }
+    free(bucket);
     c->fc = malloc((nrec + 1) * sizeof *c->fc);
     if (!c->fc) {
         free(rec);

@@ -124,7 +124,7 @@ int chk_region_slot(chk_ctx *c, int32_t reg);
 void chk_circumcentre(int dim, int n, const double *const *p, double *off, double *L,
                       double *det);
 
-/* Percentiles of v[0..n) (sorted in place). */
+/* Minimum, maximum and percentiles of v[0..n) (reordered in place). */
 void chk_stats(double *v, int64_t n, nof_check_stats *s);
 
 #endif

@@ -41,41 +41,53 @@ static void hull_oriented(const chk_ctx *c, int64_t i, nof_idx *v)
 
 /* ---- duplicates ----------------------------------------------------------------------- */
 
-typedef struct pt_rec {
-    double x[3];
-    nof_idx i;
-} pt_rec;
-
-static int cmp_pt(const void *a, const void *b)
+/* Exact coordinates as hash key (-0 counts as +0, so equal points hash alike). */
+static uint64_t point_hash(const double *x, int dim)
 {
-    const pt_rec *p = a, *q = b;
-    for (int k = 0; k < 3; k++)
-        if (p->x[k] != q->x[k])
-            return p->x[k] < q->x[k] ? -1 : 1;
-    return (p->i > q->i) - (p->i < q->i);
+    uint64_t h = 0x9e3779b97f4a7c15u;
+    for (int k = 0; k < dim; k++) {
+        double v = x[k] + 0.0;
+        uint64_t b;
+        memcpy(&b, &v, sizeof b);
+        h = (h ^ b) * 0xff51afd7ed558ccdu;
+        h ^= h >> 32;
+    }
+    return h;
 }
 
+/* Points used by some element that equal an earlier one: open addressing over the used
+ * points (linear time; the count does not depend on the table's order). */
 static int count_duplicates(chk_ctx *c)
 {
-    pt_rec *p = malloc(((size_t)c->np + 1) * sizeof *p);
-    if (!p)
+    size_t cap = 16;
+    while (cap < 2 * (size_t)c->np + 2)
+        cap *= 2;
+    nof_idx *slot = malloc(cap * sizeof *slot);
+    if (!slot)
         return NOMEM(c);
-    int64_t n = 0;
+    for (size_t i = 0; i < cap; i++)
+        slot[i] = NOF_NONE;
     for (nof_idx i = 0; i < c->np; i++) {
         if (!c->used[i])
             continue;
         const double *x = chk_point(c, i);
-        p[n].x[0] = x[0];
-        p[n].x[1] = x[1];
-        p[n].x[2] = c->dim == 3 ? x[2] : 0.0;
-        p[n].i = i;
-        n++;
+        size_t h = (size_t)point_hash(x, c->dim) & (cap - 1);
+        for (;; h = (h + 1) & (cap - 1)) {
+            if (slot[h] == NOF_NONE) {
+                slot[h] = i;
+                break;
+            }
+            const double *y = chk_point(c, slot[h]);
+            int same = 1;
+            for (int k = 0; k < c->dim; k++)
+                same &= x[k] == y[k];
+            if (same) {
+                c->r->duplicate_points++;
+                break;
+            }
+        }
     }
-    qsort(p, (size_t)n, sizeof *p, cmp_pt);
-    for (int64_t k = 1; k < n; k++)
-        if (memcmp(p[k].x, p[k - 1].x, sizeof p[k].x) == 0)
-            c->r->duplicate_points++;
-    free(p);
+    free(slot);
     return 0;
 }
 
