@@ -331,35 +331,37 @@ static int build_facets(chk_ctx *c)
         free(rec);
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     }
-    /* sorted by (key, tf) in linear time: a counting sort on the smallest vertex (stable,
-     * so each bucket is in tf order), then each bucket (the facets at one vertex, a
-     * handful unless the vertex is a fan's centre) by insertion or by qsort */
+    /* sorted by (key, tf) in linear time: a counting sort on the smallest vertex (facets
+     * placed in tf order, so each bucket is in tf order), then each bucket (the facets at
+     * one vertex, a handful unless the vertex is a fan's centre) by insertion or qsort */
     int64_t *bucket = calloc((size_t)c->np + 2, sizeof *bucket);
-    facet_rec *tmp = malloc((nrec + 1) * sizeof *tmp);
-    if (!bucket || !tmp) {
-        free(bucket);
-        free(tmp);
+    if (!bucket) {
         free(rec);
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     }
     for (int64_t t = 0; t < c->nt; t++)
         for (int f = 0; f < nv; f++) {
-            facet_rec *r = &tmp[t * nv + f];
-            int q = 0;
+            nof_idx lo = NOF_NONE;
             for (int k = 0; k < nv; k++)
-                if (k != f)
-                    r->v[q++] = c->tv[t * nv + k];
-            if (d == 2)
-                r->v[2] = NOF_NONE;
-            sort_key(r->v, d);
-            r->tf = t * nv + f;
-            bucket[r->v[0] + 1]++;
+                if (k != f && (lo == NOF_NONE || c->tv[t * nv + k] < lo))
+                    lo = c->tv[t * nv + k];
+            bucket[lo + 1]++;
         }
     for (nof_idx p = 0; p < c->np; p++)
         bucket[p + 1] += bucket[p];
-    for (size_t i = 0; i < nrec; i++)
-        rec[bucket[tmp[i].v[0]]++] = tmp[i];
-    free(tmp);
+    for (int64_t t = 0; t < c->nt; t++)
+        for (int f = 0; f < nv; f++) {
+            facet_rec r;
+            int q = 0;
+            for (int k = 0; k < nv; k++)
+                if (k != f)
+                    r.v[q++] = c->tv[t * nv + k];
+            if (d == 2)
+                r.v[2] = NOF_NONE;
+            sort_key(r.v, d);
+            r.tf = t * nv + f;
+            rec[bucket[r.v[0]]++] = r;
+        }
     for (size_t lo = 0, p = 0; p < (size_t)c->np; p++) { /* bucket[p]: end of bucket p */
         size_t hi = (size_t)bucket[p];
         if (hi - lo > 32)
