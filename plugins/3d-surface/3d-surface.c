@@ -1,0 +1,1083 @@
+/* 3d-surface (thesis 4.2, minimal 3D-Boundary): a conforming surface mesh of a 3D PLC
+ * with graded, local sizes.
+ *
+ * The reader hands every facet over as triangles of one polygon with the same bfacet id.
+ * 1. Facets: the triangles are grouped by bfacet; the PLC edges are the boundary edges of
+ *    a facet's triangle set and the edges shared by two or more facets.
+ * 2. Every PLC edge is discretised ONCE, by recursive bisection with the size function,
+ *    so that every facet at it uses the same points.
+ * 3. Per facet: the constrained Delaunay triangulation (host kernel dt2) of its vertices
+ *    and edge points in an orthonormal frame of its plane, the PLC sub-segments locked,
+ *    the outside removed, then Delaunay refinement by circumcentres (the centroid when
+ *    the circumcentre would encroach a sub-segment or leave the facet) of triangles that
+ *    are too large, whose equatorial sphere may reach a feature not incident to the facet,
+ *    or of poor quality.  Sub-segments are never split: they are shared.
+ * 4. The triangles are written back as boundary entities of the facet (marker, regions,
+ *    flags, bfacet kept).
+ *
+ * Size at x on facet F: h(x) = min(c * lfs_F(x), min over facets G of (hglob_G +
+ * g * dist(x, G))), lfs_F(x) = distance to the nearest PLC vertex, edge or facet that
+ * shares no vertex with F.  On a PLC edge lfs is taken against the features sharing no
+ * vertex with the edge (never larger than the facets').  See docs/3d.md.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <noffset/noffset.h>
+
+enum { P_LFS, P_GRADING, P_QUALITY, P_HGLOB, P_MAXPOINTS };
+
+static const nof_param_decl params[] = {
+    [P_LFS] = {"lfs", NOF_PT_REAL, "", .def = 2.0 / 3.0, .min = 0.01, .max = 1e6,
+               .doc = "edges at most this times the local feature size (2/3: equatorial "
+                      "spheres of quality triangles clear of non-incident features)"},
+    [P_GRADING] = {"grading", NOF_PT_REAL, "", .def = 0.4, .min = 0.01, .max = 1e6,
+                   .doc = "size growth per unit distance from a facet with a smaller hglob"},
+    [P_QUALITY] = {"quality", NOF_PT_REAL, "", .def = 1.4, .min = 0, .max = 1e6,
+                   .doc = "largest circumradius / shortest edge of a triangle (0 = off; "
+                          "below sqrt(2) refinement may not terminate)"},
+    [P_HGLOB] = {"hglob", NOF_PT_BOOL, "", .def = 1,
+                 .doc = "no edge longer than the sizing's hglob of its facets"},
+    [P_MAXPOINTS] = {"maxpoints", NOF_PT_INT, "", .def = 5000000, .min = 0, .max = 1e9,
+                     .doc = "budget of new surface points; the stage fails when it is exhausted"},
+};
+
+/* A primitive of the PLC for distance queries: a point, a segment or a triangle. */
+typedef struct prim {
+    int nv;
+    nof_idx v[3];
+    double lo[3], hi[3];
+} prim;
+
+typedef struct facet {
+    int32_t id, marker, left, right; /* bfacet and the reference entity's data */
+    uint32_t flags;
+    nof_idx *tri;  /* input triangles, 3 per */
+    nof_idx ntri;
+    nof_idx ref;   /* the input triangle of largest area: frame and orientation */
+    nof_idx *vert; /* its PLC vertices, ascending */
+    nof_idx nvert;
+    nof_idx prim0, nprim; /* its triangles in the primitive table */
+    nof_idx *lfs;  /* primitives sharing no vertex with the facet */
+    nof_idx nlfs;
+    double hglob;
+    double lo[3], hi[3];
+} facet;
+
+/* An incidence of a PLC edge and a facet. */
+typedef struct incidence {
+    nof_idx edge, facet;
+    nof_idx third; /* the facet triangle's third vertex when the edge bounds the facet,
+                    * NOF_NONE when the facet lies on both sides */
+} incidence;
+
+typedef struct plc_edge {
+    nof_idx a, b;     /* mesh ids, a < b */
+    nof_idx off, n;   /* its interior points: pts[off .. off+n-1], from a to b */
+} plc_edge;
+
+typedef struct surf {
+    const nof_host *h;
+    nof_stage *st;
+    nof_mesh *m;
+    double c, g, quality;
+    int64_t budget, added;
+    facet *f;
+    nof_idx nf;
+    prim *pr;
+    nof_idx npr;
+    plc_edge *e;
+    nof_idx ne;
+    incidence *inc;
+    nof_idx ninc;
+    nof_idx *pts;
+    nof_idx npts, pts_cap;
+    uint8_t *mark; /* per mesh point (np0), scratch */
+    nof_idx np0;
+} surf;
+
+typedef struct frame {
+    int axis;        /* 0..2: the facet is exactly perpendicular to this axis; -1: general */
+    double o[3], u[3], v[3];
+} frame;
+
+/* ---- small geometry ---- */
+
+static const double *X(const surf *s, nof_idx i) { return s->m->xyz + 3 * (size_t)i; }
+
+static void sub3(const double *a, const double *b, double *r)
+{
+    for (int k = 0; k < 3; k++)
+        r[k] = a[k] - b[k];
+}
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void cross3(const double *a, const double *b, double *r)
+{
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+}
+static double dist3(const double *a, const double *b)
+{
+    double d[3];
+    sub3(a, b, d);
+    return sqrt(dot3(d, d));
+}
+
+static double dist_segment(const double *x, const double *a, const double *b)
+{
+    double ab[3], ax[3];
+    sub3(b, a, ab);
+    sub3(x, a, ax);
+    double l = dot3(ab, ab), t = l > 0 ? dot3(ax, ab) / l : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    double p[3] = {a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]};
+    return dist3(x, p);
+}
+
+/* Distance from x to triangle abc (closest point by Voronoi regions, Ericson 5.1.5). */
+static double dist_triangle(const double *x, const double *a, const double *b, const double *c)
+{
+    double ab[3], ac[3], ap[3], bp[3], cp[3];
+    sub3(b, a, ab);
+    sub3(c, a, ac);
+    sub3(x, a, ap);
+    double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+    if (d1 <= 0 && d2 <= 0)
+        return dist3(x, a);
+    sub3(x, b, bp);
+    double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+    if (d3 >= 0 && d4 <= d3)
+        return dist3(x, b);
+    double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0)
+        return dist_segment(x, a, b);
+    sub3(x, c, cp);
+    double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+    if (d6 >= 0 && d5 <= d6)
+        return dist3(x, c);
+    double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0)
+        return dist_segment(x, a, c);
+    double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+        return dist_segment(x, b, c);
+    double den = va + vb + vc;
+    if (!(den > 0))
+        return fmin(dist_segment(x, a, b), fmin(dist_segment(x, b, c), dist_segment(x, a, c)));
+    double v = vb / den, w = vc / den, p[3];
+    for (int k = 0; k < 3; k++)
+        p[k] = a[k] + ab[k] * v + ac[k] * w;
+    return dist3(x, p);
+}
+
+static double box_dist(const double *x, const double *lo, const double *hi)
+{
+    double s = 0;
+    for (int k = 0; k < 3; k++) {
+        double d = x[k] < lo[k] ? lo[k] - x[k] : x[k] > hi[k] ? x[k] - hi[k] : 0;
+        s += d * d;
+    }
+    return sqrt(s);
+}
+
+static double prim_dist(const surf *s, const prim *p, const double *x)
+{
+    if (p->nv == 1)
+        return dist3(x, X(s, p->v[0]));
+    if (p->nv == 2)
+        return dist_segment(x, X(s, p->v[0]), X(s, p->v[1]));
+    return dist_triangle(x, X(s, p->v[0]), X(s, p->v[1]), X(s, p->v[2]));
+}
+
+/* Distance to the nearest of the primitives list[0..n-1], or `bound` when none is nearer. */
+static double nearest(const surf *s, const nof_idx *list, nof_idx n, const double *x, double bound)
+{
+    for (nof_idx i = 0; i < n; i++) {
+        const prim *p = s->pr + list[i];
+        if (box_dist(x, p->lo, p->hi) >= bound)
+            continue;
+        double d = prim_dist(s, p, x);
+        if (d < bound)
+            bound = d;
+    }
+    return bound;
+}
+
+/* The size at x with the local feature size taken against primitives list[0..n-1]. */
+static double size_at(const surf *s, const nof_idx *list, nof_idx n, const double *x)
+{
+    double best = HUGE_VAL;
+    for (nof_idx j = 0; j < s->nf; j++) { /* grading from every facet's hglob */
+        const facet *G = s->f + j;
+        if (G->hglob >= best || G->hglob + s->g * box_dist(x, G->lo, G->hi) >= best)
+            continue;
+        for (nof_idx q = 0; q < G->nprim; q++) {
+            const prim *p = s->pr + G->prim0 + q;
+            if (G->hglob + s->g * box_dist(x, p->lo, p->hi) >= best)
+                continue;
+            double hv = G->hglob + s->g * prim_dist(s, p, x);
+            if (hv < best)
+                best = hv;
+        }
+    }
+    double l = nearest(s, list, n, x, best / s->c);
+    return fmin(best, s->c * l);
+}
+
+/* ---- tables ---- */
+
+static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
+{
+    if (want <= *cap)
+        return 0;
+    nof_idx n = *cap ? *cap : 64;
+    while (n < want)
+        n *= 2;
+    void *q = realloc(*p, (size_t)n * size);
+    if (!q)
+        return NOF_ENOMEM;
+    *p = q;
+    *cap = n;
+    return 0;
+}
+
+static int cmp_idx(const void *x, const void *y)
+{
+    nof_idx a = *(const nof_idx *)x, b = *(const nof_idx *)y;
+    return a < b ? -1 : a > b;
+}
+
+typedef struct ent_key {
+    int32_t facet;
+    nof_idx ent;
+} ent_key;
+
+static int cmp_ent(const void *x, const void *y)
+{
+    const ent_key *p = x, *q = y;
+    if (p->facet != q->facet)
+        return p->facet < q->facet ? -1 : 1;
+    return p->ent < q->ent ? -1 : p->ent > q->ent;
+}
+
+typedef struct edge_rec {
+    nof_idx a, b, facet, third;
+} edge_rec;
+
+static int cmp_edge_rec(const void *x, const void *y)
+{
+    const edge_rec *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    if (p->b != q->b)
+        return p->b < q->b ? -1 : 1;
+    if (p->facet != q->facet)
+        return p->facet < q->facet ? -1 : 1;
+    return p->third < q->third ? -1 : p->third > q->third;
+}
+
+static void prim_box(const surf *s, prim *p)
+{
+    for (int k = 0; k < 3; k++) {
+        p->lo[k] = HUGE_VAL;
+        p->hi[k] = -HUGE_VAL;
+    }
+    for (int i = 0; i < p->nv; i++)
+        for (int k = 0; k < 3; k++) {
+            p->lo[k] = fmin(p->lo[k], X(s, p->v[i])[k]);
+            p->hi[k] = fmax(p->hi[k], X(s, p->v[i])[k]);
+        }
+}
+
+static double tri_area2(const surf *s, const nof_idx *t)
+{
+    double ab[3], ac[3], n[3];
+    sub3(X(s, t[1]), X(s, t[0]), ab);
+    sub3(X(s, t[2]), X(s, t[0]), ac);
+    cross3(ab, ac, n);
+    return dot3(n, n);
+}
+
+/* Groups the boundary triangles into facets (by bfacet) and reads their sizing. */
+static int build_facets(surf *s, int use_hglob)
+{
+    const nof_host *h = s->h;
+    nof_mesh *m = s->m;
+    ent_key *k = malloc((size_t)m->nb * sizeof *k);
+    if (!k)
+        return h->fail(s->st, NOF_ENOMEM, "out of memory");
+    for (nof_idx j = 0; j < m->nb; j++) {
+        if (m->bfacet[j] == NOF_NONE) {
+            free(k);
+            return h->fail(s->st, NOF_EINVAL, "boundary triangle %d has no facet id (bfacet): "
+                           "3d-surface needs the facets of a .poly PLC", (int)j);
+        }
+        for (int i = 0; i < 3; i++)
+            if (m->bverts[3 * j + i] < 0 || m->bverts[3 * j + i] >= m->np) {
+                free(k);
+                return h->fail(s->st, NOF_EGEOM, "boundary triangle %d has a bad vertex", (int)j);
+            }
+        k[j] = (ent_key){m->bfacet[j], j};
+    }
+    qsort(k, (size_t)m->nb, sizeof *k, cmp_ent);
+    nof_idx nf = 0;
+    for (nof_idx j = 0; j < m->nb; j++)
+        if (j == 0 || k[j].facet != k[j - 1].facet)
+            nf++;
+    s->f = calloc((size_t)nf, sizeof *s->f);
+    s->pr = malloc((size_t)(m->nb + m->np) * sizeof *s->pr); /* triangles, later edges, points */
+    if (!s->f || !s->pr) {
+        free(k);
+        return h->fail(s->st, NOF_ENOMEM, "out of memory");
+    }
+    s->nf = nf;
+    int rc = 0;
+    for (nof_idx j = 0, fi = 0; j < m->nb && !rc; fi++) {
+        nof_idx j1 = j;
+        while (j1 < m->nb && k[j1].facet == k[j].facet)
+            j1++;
+        facet *F = s->f + fi;
+        F->id = k[j].facet;
+        F->ntri = j1 - j;
+        F->tri = malloc(3 * (size_t)F->ntri * sizeof *F->tri);
+        F->vert = malloc(3 * (size_t)F->ntri * sizeof *F->vert);
+        if (!F->tri || !F->vert) {
+            rc = h->fail(s->st, NOF_ENOMEM, "out of memory");
+            break;
+        }
+        double best = -1;
+        F->prim0 = s->npr;
+        for (nof_idx q = 0; q < F->ntri; q++) {
+            nof_idx e = k[j + q].ent;
+            memcpy(F->tri + 3 * q, m->bverts + 3 * e, 3 * sizeof *F->tri);
+            memcpy(F->vert + 3 * q, m->bverts + 3 * e, 3 * sizeof *F->vert);
+            if (m->bmarker[e] != m->bmarker[k[j].ent]) {
+                rc = h->fail(s->st, NOF_EGEOM, "facet %d has triangles with different markers",
+                             (int)F->id);
+                break;
+            }
+            double a = tri_area2(s, F->tri + 3 * q);
+            if (a > best) {
+                best = a;
+                F->ref = q;
+                F->marker = m->bmarker[e];
+                F->left = m->bregion[2 * e];
+                F->right = m->bregion[2 * e + 1];
+                F->flags = m->bflags[e];
+            }
+            prim *p = s->pr + s->npr++;
+            p->nv = 3;
+            memcpy(p->v, F->tri + 3 * q, sizeof p->v);
+            prim_box(s, p);
+        }
+        if (!rc && !(best > 0))
+            rc = h->fail(s->st, NOF_EGEOM, "facet %d is degenerate (no triangle with an area)",
+                         (int)F->id);
+        F->nprim = F->ntri;
+        qsort(F->vert, 3 * (size_t)F->ntri, sizeof *F->vert, cmp_idx);
+        F->nvert = 0;
+        for (nof_idx q = 0; q < 3 * F->ntri; q++)
+            if (F->nvert == 0 || F->vert[q] != F->vert[F->nvert - 1])
+                F->vert[F->nvert++] = F->vert[q];
+        for (int d = 0; d < 3; d++) {
+            F->lo[d] = HUGE_VAL;
+            F->hi[d] = -HUGE_VAL;
+        }
+        for (nof_idx q = 0; q < F->nprim; q++)
+            for (int d = 0; d < 3; d++) {
+                F->lo[d] = fmin(F->lo[d], s->pr[F->prim0 + q].lo[d]);
+                F->hi[d] = fmax(F->hi[d], s->pr[F->prim0 + q].hi[d]);
+            }
+        F->hglob = HUGE_VAL;
+        nof_boundary_sizing bs;
+        if (use_hglob && !h->sizing_boundary(s->st, F->marker, F->left, F->right, NOF_NONE, &bs) &&
+            bs.hglob > 0)
+            F->hglob = bs.hglob;
+        j = j1;
+    }
+    free(k);
+    return rc;
+}
+
+/* The PLC edges (boundary edges of a facet's triangle set, and edges of two or more
+ * facets), their incidences, and the edge and vertex primitives. */
+static int build_edges(surf *s)
+{
+    const nof_host *h = s->h;
+    size_t n = 0;
+    for (nof_idx fi = 0; fi < s->nf; fi++)
+        n += 3 * (size_t)s->f[fi].ntri;
+    edge_rec *r = malloc((n ? n : 1) * sizeof *r);
+    if (!r)
+        return h->fail(s->st, NOF_ENOMEM, "out of memory");
+    n = 0;
+    for (nof_idx fi = 0; fi < s->nf; fi++)
+        for (nof_idx q = 0; q < s->f[fi].ntri; q++) {
+            const nof_idx *t = s->f[fi].tri + 3 * q;
+            for (int i = 0; i < 3; i++) {
+                nof_idx a = t[i], b = t[(i + 1) % 3];
+                if (a == b || a == t[(i + 2) % 3] || b == t[(i + 2) % 3]) {
+                    free(r);
+                    return h->fail(s->st, NOF_EGEOM, "facet %d has a triangle with a repeated "
+                                   "vertex", (int)s->f[fi].id);
+                }
+                r[n++] = (edge_rec){a < b ? a : b, a < b ? b : a, fi, t[(i + 2) % 3]};
+            }
+        }
+    qsort(r, n, sizeof *r, cmp_edge_rec);
+    nof_idx ecap = 0, icap = 0;
+    int rc = 0;
+    for (size_t i = 0; i < n && !rc;) {
+        size_t j = i + 1;
+        while (j < n && r[j].a == r[i].a && r[j].b == r[i].b)
+            j++;
+        int nfacets = 0, bounds = 0;
+        for (size_t q = i; q < j; q++) {
+            int first = q == i || r[q].facet != r[q - 1].facet;
+            int once = first && (q + 1 == j || r[q + 1].facet != r[q].facet);
+            nfacets += first;
+            bounds |= once;
+            if (first && !once && q + 2 < j && r[q + 2].facet == r[q].facet) {
+                rc = h->fail(s->st, NOF_EGEOM, "facet %d has three triangles at edge (%d, %d)",
+                             (int)s->f[r[q].facet].id, (int)r[i].a, (int)r[i].b);
+                break;
+            }
+        }
+        if (!rc && (bounds || nfacets >= 2)) {
+            if (grow((void **)&s->e, &ecap, s->ne + 1, sizeof *s->e)) {
+                rc = NOF_ENOMEM;
+                break;
+            }
+            s->e[s->ne] = (plc_edge){r[i].a, r[i].b, 0, 0};
+            for (size_t q = i; q < j && !rc; q++) {
+                if (q > i && r[q].facet == r[q - 1].facet)
+                    continue;
+                int once = q + 1 == j || r[q + 1].facet != r[q].facet;
+                if (grow((void **)&s->inc, &icap, s->ninc + 1, sizeof *s->inc))
+                    rc = NOF_ENOMEM;
+                else
+                    s->inc[s->ninc++] = (incidence){s->ne, r[q].facet, once ? r[q].third : NOF_NONE};
+            }
+            s->ne++;
+        }
+        i = j;
+    }
+    free(r);
+    if (rc == NOF_ENOMEM)
+        return h->fail(s->st, NOF_ENOMEM, "out of memory");
+    if (rc)
+        return rc;
+    prim *pr = realloc(s->pr, (size_t)(s->npr + s->ne + s->m->np) * sizeof *pr);
+    if (!pr)
+        return h->fail(s->st, NOF_ENOMEM, "out of memory");
+    s->pr = pr;
+    for (nof_idx i = 0; i < s->ne; i++) {
+        prim *p = s->pr + s->npr++;
+        p->nv = 2;
+        p->v[0] = s->e[i].a;
+        p->v[1] = s->e[i].b;
+        prim_box(s, p);
+    }
+    /* the PLC vertices: every vertex of a facet */
+    memset(s->mark, 0, (size_t)s->np0);
+    for (nof_idx fi = 0; fi < s->nf; fi++)
+        for (nof_idx q = 0; q < s->f[fi].nvert; q++)
+            s->mark[s->f[fi].vert[q]] = 1;
+    for (nof_idx v = 0; v < s->np0; v++)
+        if (s->mark[v]) {
+            prim *p = s->pr + s->npr++;
+            p->nv = 1;
+            p->v[0] = v;
+            prim_box(s, p);
+        }
+    return 0;
+}
+
+/* The primitives that share no vertex with the vertex set marked in s->mark: triangles of
+ * facets without a marked vertex, edges and points without one.  *out is allocated. */
+static int untouched_prims(surf *s, nof_idx **out, nof_idx *nout)
+{
+    nof_idx *l = malloc((size_t)(s->npr ? s->npr : 1) * sizeof *l), n = 0;
+    if (!l)
+        return NOF_ENOMEM;
+    for (nof_idx fi = 0; fi < s->nf; fi++) {
+        const facet *G = s->f + fi;
+        int touch = 0;
+        for (nof_idx q = 0; q < G->nvert && !touch; q++)
+            touch = s->mark[G->vert[q]];
+        for (nof_idx q = 0; q < G->nprim && !touch; q++)
+            l[n++] = G->prim0 + q;
+    }
+    for (nof_idx i = s->f[s->nf - 1].prim0 + s->f[s->nf - 1].nprim; i < s->npr; i++) {
+        const prim *p = s->pr + i;
+        int touch = 0;
+        for (int k = 0; k < p->nv; k++)
+            touch |= s->mark[p->v[k]];
+        if (!touch)
+            l[n++] = i;
+    }
+    *out = l;
+    *nout = n;
+    return 0;
+}
+
+/* ---- edge discretisation ---- */
+
+static int push_point(surf *s, const double *x, nof_idx *id)
+{
+    if (s->added >= s->budget)
+        return s->h->fail(s->st, NOF_EALGO, "the surface needs more than maxpoints = %lld new "
+                          "points", (long long)s->budget);
+    if (s->h->mesh_add_point(s->m, x, NOF_LAYER_NONE, NOF_NONE, NOF_PF_BOUNDARY | NOF_PF_STEINER,
+                             id))
+        return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+    s->added++;
+    return 0;
+}
+
+/* Point at parameter t of edge e; equal end coordinates stay exact. */
+static void edge_point(const surf *s, const plc_edge *e, double t, double *x)
+{
+    const double *a = X(s, e->a), *b = X(s, e->b);
+    for (int k = 0; k < 3; k++)
+        x[k] = a[k] == b[k] ? a[k] : a[k] + t * (b[k] - a[k]);
+}
+
+/* Bisects [t0, t1] of edge e while a piece is longer than the size at its ends and middle;
+ * appends the interior points in order from a to b. */
+static int bisect_edge(surf *s, const plc_edge *e, const nof_idx *list, nof_idx nl, double t0,
+                       double t1, const double *h01, int depth)
+{
+    double x0[3], x1[3], xm[3], tm = 0.5 * (t0 + t1);
+    edge_point(s, e, t0, x0);
+    edge_point(s, e, t1, x1);
+    edge_point(s, e, tm, xm);
+    double hm = size_at(s, list, nl, xm);
+    double hmin = fmin(fmin(h01[0], h01[1]), hm);
+    if (dist3(x0, x1) <= hmin)
+        return 0;
+    if (depth > 60 || !(dist3(x0, xm) > 0 && dist3(xm, x1) > 0))
+        return s->h->fail(s->st, NOF_EGEOM, "edge (%d, %d): the size goes to zero (features "
+                          "that share no vertex touch)", (int)e->a, (int)e->b);
+    double hl[2] = {h01[0], hm}, hr[2] = {hm, h01[1]};
+    int rc = bisect_edge(s, e, list, nl, t0, tm, hl, depth + 1);
+    nof_idx id;
+    if (!rc)
+        rc = push_point(s, xm, &id);
+    if (!rc && grow((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
+        rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+    if (!rc)
+        s->pts[s->npts++] = id;
+    if (!rc)
+        rc = bisect_edge(s, e, list, nl, tm, t1, hr, depth + 1);
+    return rc;
+}
+
+static int discretise_edges(surf *s)
+{
+    for (nof_idx i = 0; i < s->ne; i++) {
+        plc_edge *e = s->e + i;
+        memset(s->mark, 0, (size_t)s->np0);
+        s->mark[e->a] = s->mark[e->b] = 1;
+        nof_idx *list, nl;
+        if (untouched_prims(s, &list, &nl))
+            return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+        double h01[2] = {size_at(s, list, nl, X(s, e->a)), size_at(s, list, nl, X(s, e->b))};
+        e->off = s->npts;
+        int rc = bisect_edge(s, e, list, nl, 0, 1, h01, 0);
+        e->n = s->npts - e->off;
+        free(list);
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+/* ---- one facet ---- */
+
+static void frame_make(const surf *s, const facet *F, frame *fr)
+{
+    const nof_idx *t = F->tri + 3 * F->ref;
+    fr->axis = -1;
+    for (int k = 0; k < 3 && fr->axis < 0; k++) {
+        int same = 1;
+        for (nof_idx q = 1; q < F->nvert && same; q++)
+            same = X(s, F->vert[q])[k] == X(s, F->vert[0])[k];
+        if (same)
+            fr->axis = k;
+    }
+    memcpy(fr->o, X(s, t[0]), sizeof fr->o);
+    if (fr->axis >= 0)
+        return;
+    double ab[3], ac[3], n[3];
+    sub3(X(s, t[1]), X(s, t[0]), ab);
+    sub3(X(s, t[2]), X(s, t[0]), ac);
+    cross3(ab, ac, n);
+    double ln = sqrt(dot3(n, n)), lu = sqrt(dot3(ab, ab));
+    for (int k = 0; k < 3; k++) {
+        n[k] /= ln;
+        fr->u[k] = ab[k] / lu;
+    }
+    cross3(n, fr->u, fr->v);
+    double lv = sqrt(dot3(fr->v, fr->v));
+    for (int k = 0; k < 3; k++)
+        fr->v[k] /= lv;
+}
+
+static void to2d(const frame *fr, const double *p, double *q)
+{
+    if (fr->axis >= 0) {
+        q[0] = p[(fr->axis + 1) % 3];
+        q[1] = p[(fr->axis + 2) % 3];
+        return;
+    }
+    double d[3];
+    sub3(p, fr->o, d);
+    q[0] = dot3(d, fr->u);
+    q[1] = dot3(d, fr->v);
+}
+
+static void to3d(const frame *fr, const double *q, double *p)
+{
+    if (fr->axis >= 0) {
+        p[fr->axis] = fr->o[fr->axis]; /* axis-aligned facets stay exactly planar */
+        p[(fr->axis + 1) % 3] = q[0];
+        p[(fr->axis + 2) % 3] = q[1];
+        return;
+    }
+    for (int k = 0; k < 3; k++)
+        p[k] = fr->o[k] + q[0] * fr->u[k] + q[1] * fr->v[k];
+}
+
+/* The frame's normal, u x v (+axis for an axis-aligned facet). */
+static void frame_normal(const frame *fr, double *n)
+{
+    if (fr->axis >= 0) {
+        n[0] = n[1] = n[2] = 0;
+        n[fr->axis] = 1;
+        return;
+    }
+    cross3(fr->u, fr->v, n);
+}
+
+typedef struct facet_work {
+    surf *s;
+    const facet *F;
+    frame fr;
+    nof_dt2 *dt;
+    nof_idx *loc2mesh; /* kernel vertex -> mesh id for the boundary points */
+    nof_idx nloc;
+    double *newxyz;    /* 3D coordinates of the kernel vertices nloc.. */
+    nof_idx nnew, new_cap;
+    nof_dt2_cavity cav;
+} facet_work;
+
+enum { INSIDE = 1, OUTSIDE = 2 };
+
+static int fw_fail(facet_work *w, int rc, const char *what)
+{
+    const nof_host *h = w->s->h;
+    if (rc == NOF_ENOMEM)
+        return h->fail(w->s->st, rc, "out of memory");
+    return h->fail(w->s->st, rc, "facet %d: %s: %s", (int)w->F->id, what, h->dt2->error(w->dt));
+}
+
+static nof_idx local_of(const facet_work *w, nof_idx mesh_id)
+{
+    const nof_idx *p = bsearch(&mesh_id, w->loc2mesh, (size_t)w->nloc, sizeof *p, cmp_idx);
+    return p ? (nof_idx)(p - w->loc2mesh) : NOF_NONE;
+}
+
+/* The boundary points of the facet (its vertices and the points of its PLC edges), the
+ * constrained triangulation with the sub-segments locked, inside labelled INSIDE. */
+static int facet_cdt(facet_work *w, const incidence *inc, nof_idx ninc)
+{
+    surf *s = w->s;
+    const nof_host *h = s->h;
+    const nof_dt2_api *k = h->dt2;
+    nof_idx n = w->F->nvert;
+    for (nof_idx i = 0; i < ninc; i++)
+        n += s->e[inc[i].edge].n;
+    w->loc2mesh = malloc((size_t)n * sizeof *w->loc2mesh);
+    double *xy = malloc(2 * (size_t)n * sizeof *xy);
+    nof_idx *of = malloc((size_t)n * sizeof *of);
+    int rc = w->loc2mesh && xy && of ? 0 : NOF_ENOMEM;
+    if (!rc) {
+        memcpy(w->loc2mesh, w->F->vert, (size_t)w->F->nvert * sizeof *w->loc2mesh);
+        w->nloc = w->F->nvert;
+        for (nof_idx i = 0; i < ninc; i++) {
+            const plc_edge *e = s->e + inc[i].edge;
+            memcpy(w->loc2mesh + w->nloc, s->pts + e->off, (size_t)e->n * sizeof *s->pts);
+            w->nloc += e->n;
+        }
+        qsort(w->loc2mesh, (size_t)w->nloc, sizeof *w->loc2mesh, cmp_idx);
+        for (nof_idx i = 0; i < w->nloc; i++)
+            to2d(&w->fr, X(s, w->loc2mesh[i]), xy + 2 * i);
+        w->dt = k->create();
+        if (!w->dt)
+            rc = NOF_ENOMEM;
+    }
+    if (!rc && (rc = k->insert_points(w->dt, xy, w->nloc, of)))
+        rc = fw_fail(w, rc, "triangulation of its boundary points");
+    for (nof_idx i = 0; i < w->nloc && !rc; i++)
+        if (of[i] != i)
+            rc = h->fail(s->st, NOF_EGEOM, "facet %d: points %d and %d coincide in its plane",
+                         (int)w->F->id, (int)w->loc2mesh[of[i]], (int)w->loc2mesh[i]);
+    free(xy);
+    free(of);
+    if (rc == NOF_ENOMEM)
+        return h->fail(s->st, rc, "out of memory");
+    /* the sub-segments */
+    for (nof_idx i = 0; i < ninc && !rc; i++) {
+        const plc_edge *e = s->e + inc[i].edge;
+        nof_idx prev = local_of(w, e->a);
+        for (nof_idx q = 0; q <= e->n && !rc; q++) {
+            nof_idx next = local_of(w, q < e->n ? s->pts[e->off + q] : e->b);
+            if ((rc = k->insert_segment(w->dt, prev, next, (int32_t)inc[i].edge)))
+                rc = fw_fail(w, rc, "its edges cross in its plane");
+            prev = next;
+        }
+    }
+    if (!rc && k->nvertices(w->dt) != w->nloc)
+        rc = h->fail(s->st, NOF_EGEOM, "facet %d: its edges cross in its plane", (int)w->F->id);
+    if (rc)
+        return rc;
+    /* inside: the side of the facet's own triangle at each bounding sub-segment */
+    for (int pass = 0; pass < 2; pass++)
+        for (nof_idx i = 0; i < ninc; i++) {
+            if (inc[i].third == NOF_NONE)
+                continue;
+            const plc_edge *e = s->e + inc[i].edge;
+            double c2[2];
+            to2d(&w->fr, X(s, inc[i].third), c2);
+            nof_idx prev = local_of(w, e->a);
+            for (nof_idx q = 0; q <= e->n; q++) {
+                nof_idx next = local_of(w, q < e->n ? s->pts[e->off + q] : e->b);
+                nof_idx he = k->find_edge(w->dt, prev, next);
+                if (he == NOF_NONE)
+                    return h->fail(s->st, NOF_EGEOM, "facet %d: a vertex lies on its edge (%d, "
+                                   "%d)", (int)w->F->id, (int)e->a, (int)e->b);
+                double o = h->pred->orient2d(k->vertex_xy(w->dt, prev), k->vertex_xy(w->dt, next), c2);
+                if (o == 0)
+                    return h->fail(s->st, NOF_EGEOM, "facet %d is degenerate at edge (%d, %d)",
+                                   (int)w->F->id, (int)e->a, (int)e->b);
+                nof_idx tin = o > 0 ? he / 3 : k->neighbor(w->dt, he) / 3;
+                nof_idx tout = o > 0 ? k->neighbor(w->dt, he) / 3 : he / 3;
+                nof_idx t = pass == 0 ? tin : tout;
+                int32_t want = pass == 0 ? INSIDE : OUTSIDE, have = k->tri_label(w->dt, t);
+                if (have == 0)
+                    k->flood_label(w->dt, t, want);
+                else if (have != want)
+                    return h->fail(s->st, NOF_EGEOM, "facet %d: its polygon is not simple in its "
+                                   "plane", (int)w->F->id);
+                prev = next;
+            }
+        }
+    /* areas enclosed by shared edges only are inside */
+    for (nof_idx t = 0; t < k->ntriangles(w->dt); t++)
+        if (!k->is_infinite(w->dt, t) && k->tri_label(w->dt, t) == 0)
+            k->flood_label(w->dt, t, INSIDE);
+    return 0;
+}
+
+static void vertex3d(const facet_work *w, nof_idx v, double *x)
+{
+    if (v < w->nloc)
+        memcpy(x, X(w->s, w->loc2mesh[v]), 3 * sizeof *x);
+    else
+        memcpy(x, w->newxyz + 3 * (size_t)(v - w->nloc), 3 * sizeof *x);
+}
+
+/* May a point at xy be inserted for triangle t?  Only strictly inside the facet, not on a
+ * vertex or a sub-segment, and (when `check_encroach`) not inside the diametral circle
+ * of a sub-segment on its cavity's boundary. */
+static int insertable(facet_work *w, nof_idx t, const double *xy, int check_encroach, int *rc)
+{
+    const nof_host *h = w->s->h;
+    const nof_dt2_api *k = h->dt2;
+    if (!isfinite(xy[0]) || !isfinite(xy[1]))
+        return 0;
+    if ((*rc = k->cavity(w->dt, xy, t, &w->cav)))
+        return 0;
+    if (w->cav.where == NOF_DT2_ON_VERTEX || w->cav.where == NOF_DT2_OUTSIDE ||
+        w->cav.split_a != NOF_NONE || w->cav.ntri == 0)
+        return 0;
+    for (nof_idx i = 0; i < w->cav.ntri; i++)
+        if (k->is_infinite(w->dt, w->cav.tri[i]) || k->tri_label(w->dt, w->cav.tri[i]) != INSIDE)
+            return 0;
+    if (!check_encroach)
+        return 1;
+    for (nof_idx i = 0; i < w->cav.nedge; i++) {
+        nof_idx he = w->cav.edge[i];
+        if (!k->edge_locked(w->dt, he, NULL, NULL))
+            continue;
+        nof_idx a = k->tri_vertex(w->dt, he / 3, (he % 3 + 1) % 3),
+                b = k->tri_vertex(w->dt, he / 3, (he % 3 + 2) % 3);
+        if (a < 0 || b < 0)
+            continue;
+        if (h->pred->in_diametral(2, k->vertex_xy(w->dt, a), k->vertex_xy(w->dt, b), xy) > 0)
+            return 0;
+    }
+    return 1;
+}
+
+static int insert_at(facet_work *w, nof_idx t, const double *xy)
+{
+    const nof_dt2_api *k = w->s->h->dt2;
+    double x[3];
+    to3d(&w->fr, xy, x);
+    if (w->s->added >= w->s->budget)
+        return w->s->h->fail(w->s->st, NOF_EALGO, "the surface needs more than maxpoints = %lld "
+                             "new points", (long long)w->s->budget);
+    if (grow((void **)&w->newxyz, &w->new_cap, w->nnew + 1, 3 * sizeof *w->newxyz))
+        return w->s->h->fail(w->s->st, NOF_ENOMEM, "out of memory");
+    nof_dt2_insert_info info;
+    int rc = k->insert(w->dt, xy, t, &info);
+    if (rc)
+        return fw_fail(w, rc, "refinement");
+    if (info.vertex != w->nloc + w->nnew)
+        return w->s->h->fail(w->s->st, NOF_EALGO, "facet %d: refinement point not inserted",
+                             (int)w->F->id);
+    memcpy(w->newxyz + 3 * (size_t)w->nnew++, x, sizeof x);
+    w->s->added++;
+    return 0;
+}
+
+/* Delaunay refinement of the inside triangles, sweeping the slots until none is bad. */
+static int facet_refine(facet_work *w)
+{
+    surf *s = w->s;
+    const nof_dt2_api *k = s->h->dt2;
+    for (int sweep = 0, changed = 1; changed; sweep++) {
+        changed = 0;
+        for (nof_idx t = 0; t < k->ntriangles(w->dt); t++) {
+            if (k->is_infinite(w->dt, t) || k->tri_label(w->dt, t) != INSIDE)
+                continue;
+            nof_idx v[3];
+            const double *p[3];
+            double x3[3][3];
+            for (int i = 0; i < 3; i++) {
+                v[i] = k->tri_vertex(w->dt, t, i);
+                p[i] = k->vertex_xy(w->dt, v[i]);
+                vertex3d(w, v[i], x3[i]);
+            }
+            double lmin = HUGE_VAL, lfree = 0, lcons = 0;
+            for (int i = 0; i < 3; i++) {
+                const double *a = p[(i + 1) % 3], *b = p[(i + 2) % 3];
+                double l = hypot(a[0] - b[0], a[1] - b[1]);
+                lmin = fmin(lmin, l);
+                if (k->edge_locked(w->dt, 3 * t + i, NULL, NULL))
+                    lcons = fmax(lcons, l);
+                else
+                    lfree = fmax(lfree, l);
+            }
+            double g[3];
+            for (int q = 0; q < 3; q++)
+                g[q] = (x3[0][q] + x3[1][q] + x3[2][q]) / 3;
+            double hx = size_at(s, w->F->lfs, w->F->nlfs, g);
+            int too_large = lfree > fmax(hx, lcons);
+            /* circumcentre */
+            double bx = p[1][0] - p[0][0], by = p[1][1] - p[0][1], cx = p[2][0] - p[0][0],
+                   cy = p[2][1] - p[0][1], d = 2 * (bx * cy - by * cx);
+            double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+            double ux = (cy * b2 - by * c2) / d, uy = (bx * c2 - cx * b2) / d;
+            double cc[2] = {p[0][0] + ux, p[0][1] + uy}, R = hypot(ux, uy);
+            int poor = s->quality > 0 && R > s->quality * lmin;
+            int rc = 0;
+            int cc_ok = -1; /* unknown */
+            int sphere = 0;
+            if (!too_large && !poor) {
+                /* the equatorial sphere must not reach a feature not incident to the facet */
+                double c3[3];
+                to3d(&w->fr, cc, c3);
+                if (nearest(s, w->F->lfs, w->F->nlfs, c3, R) < R)
+                    sphere = 1;
+            }
+            if (!too_large && !poor && !sphere)
+                continue;
+            cc_ok = insertable(w, t, cc, 1, &rc);
+            if (rc)
+                return fw_fail(w, rc, "refinement");
+            if (cc_ok) {
+                if ((rc = insert_at(w, t, cc)))
+                    return rc;
+                changed = 1;
+                continue;
+            }
+            if (!too_large)
+                continue; /* quality and spheres only where the circumcentre may go */
+            double gc[2] = {(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3};
+            if (!insertable(w, t, gc, 0, &rc)) {
+                if (rc)
+                    return fw_fail(w, rc, "refinement");
+                continue;
+            }
+            if ((rc = insert_at(w, t, gc)))
+                return rc;
+            changed = 1;
+        }
+        (void)sweep;
+    }
+    return 0;
+}
+
+/* The inside triangles as boundary entities of the facet, oriented as its reference
+ * input triangle; the new points go into the mesh in kernel order. */
+static int facet_output(facet_work *w, nof_idx **out, nof_idx *nout, nof_idx *cap)
+{
+    surf *s = w->s;
+    const nof_host *h = s->h;
+    const nof_dt2_api *k = h->dt2;
+    nof_idx *newid = malloc((size_t)(w->nnew ? w->nnew : 1) * sizeof *newid);
+    if (!newid)
+        return h->fail(s->st, NOF_ENOMEM, "out of memory");
+    for (nof_idx i = 0; i < w->nnew; i++)
+        if (h->mesh_add_point(s->m, w->newxyz + 3 * (size_t)i, NOF_LAYER_NONE, NOF_NONE,
+                              NOF_PF_BOUNDARY | NOF_PF_STEINER, &newid[i])) {
+            free(newid);
+            return h->fail(s->st, NOF_ENOMEM, "out of memory");
+        }
+    const nof_idx *rt = w->F->tri + 3 * w->F->ref;
+    double ab[3], ac[3], nin[3], nfr[3];
+    sub3(X(s, rt[1]), X(s, rt[0]), ab);
+    sub3(X(s, rt[2]), X(s, rt[0]), ac);
+    cross3(ab, ac, nin);
+    frame_normal(&w->fr, nfr);
+    int flip = dot3(nin, nfr) < 0;
+    for (nof_idx t = 0; t < k->ntriangles(w->dt); t++) {
+        if (k->is_infinite(w->dt, t) || k->tri_label(w->dt, t) != INSIDE)
+            continue;
+        if (grow((void **)out, cap, *nout + 1, 3 * sizeof **out)) {
+            free(newid);
+            return h->fail(s->st, NOF_ENOMEM, "out of memory");
+        }
+        nof_idx *o = *out + 3 * (size_t)(*nout)++;
+        for (int i = 0; i < 3; i++) {
+            nof_idx v = k->tri_vertex(w->dt, t, flip ? 2 - i : i);
+            o[i] = v < w->nloc ? w->loc2mesh[v] : newid[v - w->nloc];
+        }
+    }
+    free(newid);
+    return 0;
+}
+
+static int cmp_inc_facet(const void *x, const void *y)
+{
+    const incidence *p = x, *q = y;
+    if (p->facet != q->facet)
+        return p->facet < q->facet ? -1 : 1;
+    return p->edge < q->edge ? -1 : p->edge > q->edge;
+}
+
+static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
+{
+    if (m->dim != 3)
+        return h->fail(st, NOF_EUNSUP, "3d-surface needs a 3D geometry (the mesh is %dD)", (int)m->dim);
+    if (m->ne > 0 || m->ncell > 0)
+        return h->fail(st, NOF_EINVAL, "3d-surface works on a PLC: the mesh already has elements");
+    if (m->nb == 0)
+        return h->fail(st, NOF_EINVAL, "3d-surface needs a geometry with facets (no boundary "
+                       "triangles)");
+    double t0 = h->wtime();
+    surf s = {.h = h, .st = st, .m = m, .c = h->param_real(st, P_LFS),
+              .g = h->param_real(st, P_GRADING), .quality = h->param_real(st, P_QUALITY),
+              .budget = h->param_int(st, P_MAXPOINTS), .np0 = m->np};
+    s.mark = malloc((size_t)(m->np ? m->np : 1));
+    nof_idx *out = NULL, nout = 0, ocap = 0;
+    nof_idx *outfacet = NULL, ofcap = 0;
+    int rc = s.mark ? 0 : h->fail(st, NOF_ENOMEM, "out of memory");
+    if (!rc)
+        rc = build_facets(&s, h->param_bool(st, P_HGLOB));
+    if (!rc)
+        rc = build_edges(&s);
+    for (nof_idx fi = 0; fi < s.nf && !rc; fi++) {
+        facet *F = s.f + fi;
+        memset(s.mark, 0, (size_t)s.np0);
+        for (nof_idx q = 0; q < F->nvert; q++)
+            s.mark[F->vert[q]] = 1;
+        if (untouched_prims(&s, &F->lfs, &F->nlfs))
+            rc = h->fail(st, NOF_ENOMEM, "out of memory");
+    }
+    if (!rc)
+        rc = discretise_edges(&s);
+    nof_idx nedgepts = s.npts;
+    if (!rc)
+        qsort(s.inc, (size_t)s.ninc, sizeof *s.inc, cmp_inc_facet);
+    for (nof_idx fi = 0, i0 = 0; fi < s.nf && !rc; fi++) {
+        nof_idx i1 = i0;
+        while (i1 < s.ninc && s.inc[i1].facet == fi)
+            i1++;
+        facet_work w = {.s = &s, .F = s.f + fi};
+        frame_make(&s, w.F, &w.fr);
+        nof_idx before = nout;
+        rc = facet_cdt(&w, s.inc + i0, i1 - i0);
+        if (!rc)
+            rc = facet_refine(&w);
+        if (!rc)
+            rc = facet_output(&w, &out, &nout, &ocap);
+        if (!rc)
+            h->log(st, NOF_LOG_DEBUG, "facet %d (marker %d, hglob %g): %d triangles, %d interior "
+                   "points", (int)w.F->id, (int)w.F->marker, w.F->hglob, (int)(nout - before),
+                   (int)w.nnew);
+        if (!rc && grow((void **)&outfacet, &ofcap, nout, sizeof *outfacet))
+            rc = h->fail(st, NOF_ENOMEM, "out of memory");
+        for (nof_idx q = before; q < nout && !rc; q++)
+            outfacet[q] = fi;
+        if (w.dt)
+            h->dt2->destroy(w.dt);
+        h->dt2->cavity_free(&w.cav);
+        free(w.loc2mesh);
+        free(w.newxyz);
+        h->progress(st, (double)(fi + 1) / (double)s.nf);
+        i0 = i1;
+    }
+    /* the new surface replaces the facet triangles */
+    if (!rc) {
+        m->nb = 0;
+        for (nof_idx q = 0; q < nout && !rc; q++) {
+            const facet *F = s.f + outfacet[q];
+            if (h->mesh_add_boundary(m, out + 3 * q, F->marker, F->left, F->right, F->flags, NULL))
+                rc = h->fail(st, NOF_ENOMEM, "out of memory");
+            else
+                m->bfacet[m->nb - 1] = F->id;
+        }
+    }
+    if (!rc) {
+        h->log(st, NOF_LOG_INFO, "%d surface triangles on %d facets, %lld new points (%d on "
+               "%d PLC edges) (%.3f s)", (int)m->nb, (int)s.nf, (long long)s.added,
+               (int)nedgepts, (int)s.ne, h->wtime() - t0);
+        h->report(st, "surface_triangles", m->nb);
+        h->report(st, "points_added", (double)s.added);
+        h->report(st, "edge_points", nedgepts);
+    }
+    for (nof_idx fi = 0; fi < s.nf; fi++) {
+        free(s.f[fi].tri);
+        free(s.f[fi].vert);
+        free(s.f[fi].lfs);
+    }
+    free(s.f);
+    free(s.pr);
+    free(s.e);
+    free(s.inc);
+    free(s.pts);
+    free(s.mark);
+    free(out);
+    free(outfacet);
+    return rc;
+}
+
+static const nof_plugin plugin = {
+    NOF_PLUGIN_HEADER,
+    .name = "3d-surface",
+    .version = "1.0",
+    .summary = "conforming surface mesh of a 3D PLC: every facet triangulated in its plane "
+               "with graded sizes (hglob, local feature size), shared edges split alike",
+    .dims = NOF_DIM_3D,
+    .nparams = NOF_COUNT(params),
+    .params = params,
+    .run = surface_run,
+};
+
+NOF_PLUGIN_DEFINE(plugin)
