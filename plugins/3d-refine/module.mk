@@ -1,0 +1,1 @@
+$(eval $(call nof_plugin,3d-refine))
