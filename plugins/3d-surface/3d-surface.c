@@ -29,14 +29,15 @@
 enum { P_LFS, P_GRADING, P_QUALITY, P_HGLOB, P_MAXPOINTS };
 
 static const nof_param_decl params[] = {
-    [P_LFS] = {"lfs", NOF_PT_REAL, "", .def = 2.0 / 3.0, .min = 0.01, .max = 1e6,
-               .doc = "edges at most this times the local feature size (2/3: equatorial "
-                      "spheres of quality triangles clear of non-incident features)"},
+    [P_LFS] = {"lfs", NOF_PT_REAL, "", .def = 0.65, .min = 0.01, .max = 1e6,
+               .doc = "edges at most this times the local feature size (0.65 keeps the "
+                      "equatorial spheres of quality triangles clear of non-incident features)"},
     [P_GRADING] = {"grading", NOF_PT_REAL, "", .def = 0.4, .min = 0.01, .max = 1e6,
                    .doc = "size growth per unit distance from a facet with a smaller hglob"},
-    [P_QUALITY] = {"quality", NOF_PT_REAL, "", .def = 1.4, .min = 0, .max = 1e6,
-                   .doc = "largest circumradius / shortest edge of a triangle (0 = off; "
-                          "below sqrt(2) refinement may not terminate)"},
+    [P_QUALITY] = {"quality", NOF_PT_REAL, "", .def = 1.415, .min = 0, .max = 1e6,
+                   .doc = "largest circumradius / shortest edge of a triangle where its "
+                          "circumcentre may be inserted (0 = off; below sqrt(2) refinement "
+                          "may not terminate)"},
     [P_HGLOB] = {"hglob", NOF_PT_BOOL, "", .def = 1,
                  .doc = "no edge longer than the sizing's hglob of its facets"},
     [P_MAXPOINTS] = {"maxpoints", NOF_PT_INT, "", .def = 5000000, .min = 0, .max = 1e9,
@@ -61,6 +62,7 @@ typedef struct facet {
     nof_idx prim0, nprim; /* its triangles in the primitive table */
     nof_idx *lfs;  /* primitives sharing no vertex with the facet */
     nof_idx nlfs;
+    int32_t sizing_side[2]; /* regions on the two sides, for the sizing only */
     double hglob;
     double lo[3], hi[3];
 } facet;
@@ -301,7 +303,7 @@ static double tri_area2(const surf *s, const nof_idx *t)
 }
 
 /* Groups the boundary triangles into facets (by bfacet) and reads their sizing. */
-static int build_facets(surf *s, int use_hglob)
+static int build_facets(surf *s)
 {
     const nof_host *h = s->h;
     nof_mesh *m = s->m;
@@ -391,10 +393,6 @@ static int build_facets(surf *s, int use_hglob)
                 F->hi[d] = fmax(F->hi[d], s->pr[F->prim0 + q].hi[d]);
             }
         F->hglob = HUGE_VAL;
-        nof_boundary_sizing bs;
-        if (use_hglob && !h->sizing_boundary(s->st, F->marker, F->left, F->right, NOF_NONE, &bs) &&
-            bs.hglob > 0)
-            F->hglob = bs.hglob;
         j = j1;
     }
     free(k);
@@ -521,6 +519,165 @@ static int untouched_prims(surf *s, nof_idx **out, nof_idx *nout)
     *out = l;
     *nout = n;
     return 0;
+}
+
+/* ---- regions next to the facets (for the sizing only) ---- */
+
+static nof_idx uf_find(nof_idx *up, nof_idx i)
+{
+    while (up[i] != i)
+        i = up[i] = up[up[i]];
+    return i;
+}
+
+/* Normal of facet F: that of its reference triangle (the output is oriented as it). */
+static void facet_normal(const surf *s, const facet *F, double *n)
+{
+    const nof_idx *t = F->tri + 3 * F->ref;
+    double ab[3], ac[3];
+    sub3(X(s, t[1]), X(s, t[0]), ab);
+    sub3(X(s, t[2]), X(s, t[0]), ac);
+    cross3(ab, ac, n);
+}
+
+/* Distance along the ray x + t d to triangle abc (Moller-Trumbore), HUGE_VAL when missed. */
+static double ray_triangle(const double *x, const double *d, const double *a, const double *b,
+                           const double *c)
+{
+    double e1[3], e2[3], p[3], q[3], tv[3];
+    sub3(b, a, e1);
+    sub3(c, a, e2);
+    cross3(d, e2, p);
+    double det = dot3(e1, p);
+    if (det == 0)
+        return HUGE_VAL;
+    sub3(x, a, tv);
+    double u = dot3(tv, p) / det;
+    if (u < 0 || u > 1)
+        return HUGE_VAL;
+    cross3(tv, e1, q);
+    double v = dot3(d, q) / det;
+    if (v < 0 || u + v > 1)
+        return HUGE_VAL;
+    double t = dot3(e2, q) / det;
+    return t > 0 ? t : HUGE_VAL;
+}
+
+/* The regions on the two sides of every facet, when the input does not give them: the
+ * facet sides that bound one volume are joined around every PLC edge (the facets there in
+ * angular order), and each region point names the volume of the facet side its ray hits
+ * first.  Sides no region point reaches stay NOF_NONE.  This only selects the sizing
+ * (the regions' maxedgelength caps hglob); it does not change the geometry, so floating
+ * point suffices. */
+static int facet_regions(surf *s)
+{
+    nof_idx nside = 2 * s->nf;
+    nof_idx *up = malloc((size_t)nside * sizeof *up);
+    int32_t *reg = malloc((size_t)nside * sizeof *reg);
+    typedef struct around { double angle; nof_idx facet; int plus_ccw; } around;
+    around *ar = malloc((size_t)(s->ninc ? s->ninc : 1) * sizeof *ar);
+    if (!up || !reg || !ar) {
+        free(up);
+        free(reg);
+        free(ar);
+        return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+    }
+    for (nof_idx i = 0; i < nside; i++) {
+        up[i] = i;
+        reg[i] = NOF_NONE;
+    }
+    /* side 2f is the side facet f's normal points to, 2f+1 the other */
+    for (nof_idx i0 = 0; i0 < s->ninc;) {
+        nof_idx i1 = i0;
+        while (i1 < s->ninc && s->inc[i1].edge == s->inc[i0].edge)
+            i1++;
+        const plc_edge *e = s->e + s->inc[i0].edge;
+        double ed[3], w1[3] = {0, 0, 0}, w2[3];
+        sub3(X(s, e->b), X(s, e->a), ed);
+        double le = sqrt(dot3(ed, ed));
+        for (int k = 0; k < 3; k++)
+            ed[k] /= le;
+        int kmin = 0;
+        for (int k = 1; k < 3; k++)
+            if (fabs(ed[k]) < fabs(ed[kmin]))
+                kmin = k;
+        w1[kmin] = 1;
+        cross3(ed, w1, w2);
+        cross3(w2, ed, w1);
+        nof_idx n = 0;
+        for (nof_idx i = i0; i < i1; i++) {
+            if (s->inc[i].third == NOF_NONE)
+                continue; /* the facet on both sides: it divides no volume here */
+            const facet *F = s->f + s->inc[i].facet;
+            double d[3], nf[3], rot[3];
+            sub3(X(s, s->inc[i].third), X(s, e->a), d);
+            double along = dot3(d, ed);
+            for (int k = 0; k < 3; k++)
+                d[k] -= along * ed[k];
+            facet_normal(s, F, nf);
+            cross3(ed, d, rot); /* direction of increasing angle at d */
+            ar[n++] = (around){atan2(dot3(d, w2), dot3(d, w1)), s->inc[i].facet,
+                               dot3(nf, rot) > 0};
+        }
+        /* insertion sort: few facets meet at an edge */
+        for (nof_idx i = 1; i < n; i++)
+            for (nof_idx j = i; j > 0 && ar[j].angle < ar[j - 1].angle; j--) {
+                around t = ar[j];
+                ar[j] = ar[j - 1];
+                ar[j - 1] = t;
+            }
+        for (nof_idx i = 0; n >= 2 && i < n; i++) {
+            const around *p = ar + i, *q = ar + (i + 1) % n;
+            /* the side of p facing increasing angle and the side of q facing back */
+            nof_idx sp = 2 * p->facet + (p->plus_ccw ? 0 : 1);
+            nof_idx sq = 2 * q->facet + (q->plus_ccw ? 1 : 0);
+            up[uf_find(up, sp)] = uf_find(up, sq);
+        }
+        i0 = i1;
+    }
+    static const double dir[3] = {0.5773502691896258, 0.5812381937190965, 0.5734623443633283};
+    for (nof_idx k = 0; k < s->m->nseeds; k++) {
+        const double *x = s->m->seed_xyz + 3 * (size_t)k;
+        double best = HUGE_VAL;
+        nof_idx side = NOF_NONE;
+        for (nof_idx fi = 0; fi < s->nf; fi++) {
+            const facet *F = s->f + fi;
+            for (nof_idx q = 0; q < F->ntri; q++) {
+                const nof_idx *t = F->tri + 3 * q;
+                double d = ray_triangle(x, dir, X(s, t[0]), X(s, t[1]), X(s, t[2]));
+                if (d < best) {
+                    double nf[3];
+                    facet_normal(s, F, nf);
+                    best = d;
+                    side = 2 * fi + (dot3(nf, dir) < 0 ? 0 : 1); /* the side facing x */
+                }
+            }
+        }
+        if (side != NOF_NONE)
+            reg[uf_find(up, side)] = s->m->seed_region[k];
+    }
+    for (nof_idx fi = 0; fi < s->nf; fi++) {
+        facet *F = s->f + fi;
+        int known = F->left != NOF_NONE || F->right != NOF_NONE;
+        F->sizing_side[0] = known ? F->left : reg[uf_find(up, 2 * fi)];
+        F->sizing_side[1] = known ? F->right : reg[uf_find(up, 2 * fi + 1)];
+    }
+    free(up);
+    free(reg);
+    free(ar);
+    return 0;
+}
+
+/* hglob of every facet from the sizing, with the regions on both sides when known. */
+static void facet_hglob(surf *s)
+{
+    for (nof_idx fi = 0; fi < s->nf; fi++) {
+        facet *F = s->f + fi;
+        nof_boundary_sizing bs;
+        if (!s->h->sizing_boundary(s->st, F->marker, F->sizing_side[0], F->sizing_side[1], NOF_NONE,
+                                   &bs) && bs.hglob > 0)
+            F->hglob = bs.hglob;
+    }
 }
 
 /* ---- edge discretisation ---- */
@@ -989,9 +1146,11 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     nof_idx *outfacet = NULL, ofcap = 0;
     int rc = s.mark ? 0 : h->fail(st, NOF_ENOMEM, "out of memory");
     if (!rc)
-        rc = build_facets(&s, h->param_bool(st, P_HGLOB));
+        rc = build_facets(&s);
     if (!rc)
         rc = build_edges(&s);
+    if (!rc && h->param_bool(st, P_HGLOB) && !(rc = facet_regions(&s)))
+        facet_hglob(&s);
     for (nof_idx fi = 0; fi < s.nf && !rc; fi++) {
         facet *F = s.f + fi;
         memset(s.mark, 0, (size_t)s.np0);
@@ -1018,9 +1177,10 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         if (!rc)
             rc = facet_output(&w, &out, &nout, &ocap);
         if (!rc)
-            h->log(st, NOF_LOG_DEBUG, "facet %d (marker %d, hglob %g): %d triangles, %d interior "
-                   "points", (int)w.F->id, (int)w.F->marker, w.F->hglob, (int)(nout - before),
-                   (int)w.nnew);
+            h->log(st, NOF_LOG_DEBUG, "facet %d (marker %d, regions %d|%d, hglob %g): %d "
+                   "triangles, %d interior points", (int)w.F->id, (int)w.F->marker,
+                   (int)w.F->sizing_side[0], (int)w.F->sizing_side[1], w.F->hglob,
+                   (int)(nout - before), (int)w.nnew);
         if (!rc && grow((void **)&outfacet, &ofcap, nout, sizeof *outfacet))
             rc = h->fail(st, NOF_ENOMEM, "out of memory");
         for (nof_idx q = before; q < nout && !rc; q++)

@@ -382,9 +382,9 @@ static void sloped_facet(void **state)
     nof_mesh_free(m);
 }
 
-/* A 0.01 thick layer on a box: the edges of its faces follow the local feature size (the
- * distance to the opposite face), and no equatorial sphere of a triangle on one face of
- * the layer holds a point of the other face. */
+/* A 0.01 thick layer on a box: the edges of its faces are at most 0.65 times the local
+ * feature size (the distance to the opposite face), and no equatorial sphere of a triangle
+ * on one face of the layer holds a point of the other face. */
 static void thin_slab(void **state)
 {
     (void)state;
@@ -406,7 +406,7 @@ static void thin_slab(void **state)
             continue;
         double other = z == z1 ? z1 + t : z1;
         for (int k = 0; k < 3; k++)
-            assert_true(len(m, b[k], b[(k + 1) % 3]) <= 2.0 / 3.0 * t * (1 + 1e-9));
+            assert_true(len(m, b[k], b[(k + 1) % 3]) <= 0.65 * t * (1 + 1e-9));
         for (nof_idx p = 0; p < m->np; p++)
             if (P(m, p)[2] == other &&
                 nof_in_equatorial(P(m, b[0]), P(m, b[1]), P(m, b[2]), P(m, p)) > 0)
@@ -415,6 +415,40 @@ static void thin_slab(void **state)
         checked++;
     }
     assert_true(checked > 1000);
+    free(ref);
+    nof_mesh_free(m);
+}
+
+/* The regions next to the facets are found from the region points, so a region's
+ * maxedgelength caps hglob on the facets around it (and only there: the size grows away
+ * from them by the grading). */
+static void region_caps(void **state)
+{
+    (void)state;
+    nof_mesh *m = boxes(1, 1, 0.5, 0.6, 0);
+    assert_int_equal(nof_mesh_add_region(m, 1, "bulk", "Silicon"), 0);
+    assert_int_equal(nof_mesh_add_region(m, 2, "layer", "Oxide"), 0);
+    facet_ref *ref = reference(m, 11);
+    nof_idx np0 = m->np;
+    char msg[1024];
+    if (run(m, NULL, "{\"global\": {\"hglob\": 0.5}, \"regions\": [{\"region\": \"layer\", "
+            "\"maxedgelength\": 0.1}]}", msg, sizeof msg))
+        fail_msg("%s", msg);
+    assert_surface(m, ref, 11, np0, 0.5);
+    double bottom = 0;
+    for (nof_idx j = 0; j < m->nb; j++) {
+        const nof_idx *b = m->bverts + 3 * j;
+        double zmin = fmin(P(m, b[0])[2], fmin(P(m, b[1])[2], P(m, b[2])[2]));
+        for (int k = 0; k < 3; k++) {
+            double l = len(m, b[k], b[(k + 1) % 3]);
+            if (zmin >= 0.5 && l > 0.1 * (1 + 1e-12))
+                fail_msg("edge of length %g on a facet of the capped region", l);
+            if (m->bfacet[j] == 0)
+                bottom = fmax(bottom, l);
+        }
+    }
+    /* at the bottom, 0.5 away from the layer: 0.1 + 0.4 * 0.5 */
+    assert_true(bottom > 0.15 && bottom <= 0.3 * 1.1);
     free(ref);
     nof_mesh_free(m);
 }
@@ -457,6 +491,7 @@ int main(void)
         cmocka_unit_test(l_shape_collinear),
         cmocka_unit_test(sloped_facet),
         cmocka_unit_test(thin_slab),
+        cmocka_unit_test(region_caps),
         cmocka_unit_test(bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
