@@ -2,7 +2,7 @@
  * region (thesis 3.2, 2D-Noffset with 2D-Terminateline).  The growth is in
  * 2d-noffset_front.c (its state in noffset2d_state.h), the subdivision in
  * 2d-noffset_subdivide.c, node creation in 2d-noffset_image.c, the exact conflict tests
- * in 2d-noffset_geom.c and the Alternating Digital Tree in 2d-noffset_adt.c. */
+ * in 2d-noffset_geom.c and the box index (quadtree of union boxes) in 2d-noffset_boxes.c. */
 #include <math.h>
 
 #include <noffset/noffset.h>

@@ -9,8 +9,8 @@
  *      longer than maxedgelength gets extra points (a pentagon or more); an isotropic
  *      candidate (thickness >= isotropy * length) is not built;
  *   3. the global test: each candidate's triangles are tested exactly against every stored
- *      element triangle and boundary segment whose bounding box overlaps, found in an
- *      Alternating Digital Tree; a candidate closer than proximity * thickness to a
+ *      element triangle and boundary segment whose bounding box overlaps, found in a
+ *      quadtree of boxes; a candidate closer than proximity * thickness to a
  *      facing front or boundary is a near-miss.  A failing candidate stops the front
  *      locally, the others are committed and their top edges form the next front.
  * Image points are provisional (negative ids) until their candidate is accepted, so
@@ -22,7 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "noffset2d_adt.h"
+#include "noffset2d_boxes.h"
 #include "noffset2d_front.h"
 #include "noffset2d_state.h"
 #include "noffset2d_geom.h"
@@ -175,7 +175,7 @@ static int add_item(nf *g, const nf_item *it)
     g->it[g->nit] = *it;
     double box[4];
     item_box(g, it, box);
-    if (noffset2d_adt_insert(g->adt, box, g->nit))
+    if (noffset2d_boxes_insert(g->boxes, box, g->nit))
         return NOF_ENOMEM;
     g->nit++;
     return 0;
@@ -340,7 +340,7 @@ static int candidate_conflicts(nf *g, const nf_cand *c)
         const double *x[3] = {pos(g, q.tri[0]), pos(g, q.tri[1]), pos(g, q.tri[2])};
         double box[4];
         box_of(x, 3, 0, box);
-        int r = noffset2d_adt_query(g->adt, box, visit_exact, &q);
+        int r = noffset2d_boxes_query(g->boxes, box, visit_exact, &q);
         if (r)
             return r < 0 ? r : 1;
     }
@@ -355,7 +355,7 @@ static int candidate_conflicts(nf *g, const nf_cand *c)
         box_of(x, 1, q.delta, box);
         q.x = x[0];
         q.y = NULL;
-        int r = noffset2d_adt_query(g->adt, box, visit_near, &q);
+        int r = noffset2d_boxes_query(g->boxes, box, visit_near, &q);
         if (r)
             return r < 0 ? r : 2;
     }
@@ -365,7 +365,7 @@ static int candidate_conflicts(nf *g, const nf_cand *c)
         box_of(x, 2, q.delta, box);
         q.x = x[0];
         q.y = x[1];
-        int r = noffset2d_adt_query(g->adt, box, visit_near, &q);
+        int r = noffset2d_boxes_query(g->boxes, box, visit_near, &q);
         if (r)
             return r < 0 ? r : 2;
     }
@@ -1249,7 +1249,7 @@ static void nf_free(nf *g)
     free(g->wall_out);
     free(g->e);
     free(g->it);
-    noffset2d_adt_free(g->adt);
+    noffset2d_boxes_free(g->boxes);
     free(g->c);
     free(g->cv);
     free(g->img);
@@ -1285,8 +1285,8 @@ static int grow_all(nf *g)
         }
     if (m->np == 0)
         lo[0] = lo[1] = hi[0] = hi[1] = 0;
-    g->adt = noffset2d_adt_new(lo, hi);
-    if (!g->adt)
+    g->boxes = noffset2d_boxes_new(lo, hi);
+    if (!g->boxes)
         return NOF_ENOMEM;
     for (nof_idx j = 0; j < m->nb; j++) {
         nf_item it = {IT_SEG, {m->bverts[2 * j], m->bverts[2 * j + 1], NOF_NONE},

@@ -4,7 +4,7 @@
 
 #include <noffset/noffset.h>
 
-#include "noffset2d_adt.h"
+#include "noffset2d_boxes.h"
 #include "noffset2d_front.h"
 
 #define MAXPOLY 24 /* vertices of a candidate polygon (a long top edge is cut in <= 16) */
@@ -83,7 +83,7 @@ typedef struct nf {
     int32_t ne, necap;
     nf_item *it;
     int32_t nit, nitcap;
-    noffset2d_adt *adt;
+    noffset2d_boxes *boxes;
     nf_cell *c;
     int32_t nc, nccap;
     nof_idx *cv;

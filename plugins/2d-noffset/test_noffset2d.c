@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "noffset2d_adt.h"
+#include "noffset2d_boxes.h"
 #include "noffset2d_geom.h"
 #include "noffset2d_image.h"
 #include "noffset2d_testutil.h"
@@ -115,18 +115,22 @@ static int cmp_i32(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static void test_adt_matches_brute_force(void **state)
+static void test_boxes_match_brute_force(void **state)
 {
     (void)state;
     srand(7);
     double lo[2] = {0, 0}, hi[2] = {1, 1};
-    noffset2d_adt *t = noffset2d_adt_new(lo, hi);
+    noffset2d_boxes *t = noffset2d_boxes_new(lo, hi);
     assert_non_null(t);
     enum { N = 3000 };
     static double box[N][4];
     for (int i = 0; i < N; i++) {
         double x = rand() / (double)RAND_MAX, y = rand() / (double)RAND_MAX;
         double w = (i % 7 == 0 ? 0.3 : 0.02) * rand() / RAND_MAX, h = 0.02 * rand() / RAND_MAX;
+        if (i % 3 == 0) /* thin layer elements, graded over four orders of magnitude */
+            h = w * pow(10.0, -4.0 * rand() / RAND_MAX);
+        if (i % 11 == 0) /* many boxes with one centre */
+            x = y = 0.5;
         if (i % 97 == 0)
             x += 1.5; /* outside the root cell */
         if (i % 50 == 0)
@@ -135,9 +139,9 @@ static void test_adt_matches_brute_force(void **state)
         box[i][1] = y;
         box[i][2] = x + w;
         box[i][3] = y + h;
-        assert_int_equal(noffset2d_adt_insert(t, box[i], i), 0);
+        assert_int_equal(noffset2d_boxes_insert(t, box[i], i), 0);
     }
-    assert_int_equal(noffset2d_adt_size(t), N);
+    assert_int_equal(noffset2d_boxes_size(t), N);
     static hits a, b;
     for (int q = 0; q < 400; q++) {
         double x = rand() / (double)RAND_MAX * 1.2 - 0.1, y = rand() / (double)RAND_MAX;
@@ -145,7 +149,7 @@ static void test_adt_matches_brute_force(void **state)
         if (q % 40 == 0) /* a query box touching a stored one exactly */
             memcpy(qb, box[q], sizeof qb);
         a.n = b.n = 0;
-        assert_int_equal(noffset2d_adt_query(t, qb, collect, &a), 0);
+        assert_int_equal(noffset2d_boxes_query(t, qb, collect, &a), 0);
         for (int i = 0; i < N; i++)
             if (box[i][0] <= qb[2] && box[i][1] <= qb[3] && box[i][2] >= qb[0] &&
                 box[i][3] >= qb[1])
@@ -154,7 +158,7 @@ static void test_adt_matches_brute_force(void **state)
         assert_int_equal(a.n, b.n);
         assert_memory_equal(a.v, b.v, (size_t)a.n * sizeof *a.v);
     }
-    noffset2d_adt_free(t);
+    noffset2d_boxes_free(t);
 }
 
 /* ---------------------------------------------------------------- exact conflicts */
@@ -686,7 +690,7 @@ int main(void)
         cmocka_unit_test(test_shift_straight_and_parallel_lines),
         cmocka_unit_test(test_shift_continuous_as_normals_become_parallel),
         cmocka_unit_test(test_corner_rule),
-        cmocka_unit_test(test_adt_matches_brute_force),
+        cmocka_unit_test(test_boxes_match_brute_force),
         cmocka_unit_test(test_conflicts),
         cmocka_unit_test(test_straight_front_thickness),
         cmocka_unit_test(test_corner_beyond_270_gets_two_images),

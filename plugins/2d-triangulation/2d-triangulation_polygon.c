@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../2d-noffset/noffset2d_adt.h"
+#include "../2d-noffset/noffset2d_boxes.h"
 #include "../2d-noffset/noffset2d_geom.h"
 #include "triangulation2d_polygon.h"
 
@@ -16,7 +16,7 @@ typedef struct poly {
 typedef struct ctx {
     const nof_predicates *p;
     const double *xy;
-    noffset2d_adt *adt;
+    noffset2d_boxes *boxes;
     nof_idx *edge; /* 2 ids per blocking edge (domain edges, bridges, diagonals) */
     int32_t nedge, edgecap;
     poly *stack;
@@ -41,7 +41,7 @@ static int add_edge(ctx *c, nof_idx a, nof_idx b)
     c->edge[2 * c->nedge + 1] = b;
     const double *x = X(c, a), *y = X(c, b);
     double box[4] = {fmin(x[0], y[0]), fmin(x[1], y[1]), fmax(x[0], y[0]), fmax(x[1], y[1])};
-    if (noffset2d_adt_insert(c->adt, box, c->nedge))
+    if (noffset2d_boxes_insert(c->boxes, box, c->nedge))
         return NOF_ENOMEM;
     c->nedge++;
     return 0;
@@ -69,7 +69,7 @@ static int diagonal_free(const ctx *c, nof_idx a, nof_idx b)
     const double *x = X(c, a), *y = X(c, b);
     double box[4] = {fmin(x[0], y[0]), fmin(x[1], y[1]), fmax(x[0], y[0]), fmax(x[1], y[1])};
     diag_query q = {c, a, b};
-    return noffset2d_adt_query(c->adt, box, visit_diag, &q) == 0;
+    return noffset2d_boxes_query(c->boxes, box, visit_diag, &q) == 0;
 }
 
 /* target lies strictly inside the domain's angle at cur (domain on the left of
@@ -451,12 +451,12 @@ int triangulation2d_domain(const nof_predicates *p, const double *xy, const nof_
             lo[k] = fmin(lo[k], xy[2 * ids[i] + k]);
             hi[k] = fmax(hi[k], xy[2 * ids[i] + k]);
         }
-    c.adt = noffset2d_adt_new(lo, hi);
+    c.boxes = noffset2d_boxes_new(lo, hi);
     int *orient = calloc((size_t)nloops, sizeof *orient);
     int32_t *owner = malloc((size_t)nloops * sizeof *owner);
     nof_idx **merged = calloc((size_t)nloops, sizeof *merged);
     int32_t *mn = calloc((size_t)nloops, sizeof *mn);
-    if (!c.adt || !orient || !owner || !merged || !mn) {
+    if (!c.boxes || !orient || !owner || !merged || !mn) {
         rc = NOF_ENOMEM;
         goto done;
     }
@@ -561,6 +561,6 @@ done:
     free(c.stack);
     free(c.edge);
     free(c.cand);
-    noffset2d_adt_free(c.adt);
+    noffset2d_boxes_free(c.boxes);
     return rc;
 }

@@ -5,7 +5,7 @@
  * vertices by diagonals until strictly convex pieces remain, which are fanned (a
  * quadrilateral gets its Delaunay diagonal).  Every decision uses exact predicates:
  * a diagonal is taken only inside both vertex cones and when it meets no edge of the
- * domain or an earlier diagonal, found through an Alternating Digital Tree. */
+ * domain or an earlier diagonal, found through a quadtree of boxes. */
 #ifndef TRIANGULATION2D_POLYGON_H
 #define TRIANGULATION2D_POLYGON_H
 

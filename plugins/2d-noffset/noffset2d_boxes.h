@@ -1,0 +1,30 @@
+/* Spatial index of 2D bounding boxes: a quadtree over their centres with the union box
+ * of every node (2d-noffset_boxes.c).  A query returns every stored
+ * box that overlaps a closed query box, so an exact test run on the results never misses
+ * a candidate (thesis 3.2.2, where an Alternating Digital Tree plays this part).
+ * Shared by 2d-noffset and 2d-triangulation: link plugins/2d-noffset/2d-noffset_boxes.c.
+ */
+#ifndef NOFFSET2D_BOXES_H
+#define NOFFSET2D_BOXES_H
+
+#include <stdint.h>
+
+typedef struct noffset2d_boxes noffset2d_boxes;
+
+/* An index whose root cell is the square at lo of side max(hi - lo) (boxes outside it
+ * work too, only slower).  Returns NULL when out of memory. */
+noffset2d_boxes *noffset2d_boxes_new(const double lo[2], const double hi[2]);
+void noffset2d_boxes_free(noffset2d_boxes *t);
+
+/* Stores `item` with box[4] = {xmin, ymin, xmax, ymax}.  0 or NOF_ENOMEM. */
+int noffset2d_boxes_insert(noffset2d_boxes *t, const double box[4], int32_t item);
+
+/* Calls visit(ctx, item) for every stored box meeting the closed query box, in a
+ * deterministic order; stops at the first nonzero return of visit and returns it. */
+int noffset2d_boxes_query(const noffset2d_boxes *t, const double box[4],
+                          int (*visit)(void *ctx, int32_t item), void *ctx);
+
+/* Number of stored items. */
+int32_t noffset2d_boxes_size(const noffset2d_boxes *t);
+
+#endif
