@@ -79,6 +79,7 @@ static int radix_sort(sort_item *a, size_t n)
     sort_item *b = nof_xrealloc_array(NULL, n, sizeof *b);
     if (!b)
         return NOF_ENOMEM;
+    dt2_advise_huge(b, n * sizeof *b);
     sort_item *src = a, *dst = b;
     for (int shift = 0; shift < 64; shift += 8) {
         size_t count[256] = {0};
@@ -123,6 +124,7 @@ static int brio_order(const nof_dt2 *dt, nof_idx first, nof_idx n, nof_idx *orde
     sort_item *items = nof_xrealloc_array(NULL, (size_t)n, sizeof *items);
     if (!items)
         return NOF_ENOMEM;
+    dt2_advise_huge(items, (size_t)n * sizeof *items);
     for (nof_idx i = 0; i < n; i++) {
         uint32_t qx = quantize(xy[2 * (size_t)i], lo[0], scale[0]);
         uint32_t qy = quantize(xy[2 * (size_t)i + 1], lo[1], scale[1]);
@@ -249,6 +251,8 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
         free(order);
         return dt2_fail(dt, NOF_ENOMEM, "insert_points: out of memory for %d points", (int)n);
     }
+    dt2_advise_huge(order, (size_t)n * sizeof *order);
+    dt2_advise_huge(inverse_vtri, (size_t)n * sizeof *order);
     rc = brio_order(dt, first, n, order);
     if (rc) {
         free(order);

@@ -10,6 +10,7 @@
 #ifndef NOF_DELAUNAY2D_IMPL_H
 #define NOF_DELAUNAY2D_IMPL_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "delaunay2d/delaunay2d.h"
@@ -78,6 +79,9 @@ static inline int dt2_tri_is_outside(const nof_dt2 *dt, nof_idx t)
 int dt2_fail(const nof_dt2 *dt, int code, const char *fmt, ...) NOF_PRINTF(3, 4);
 
 /* delaunay2d_core.c */
+/* Advises transparent huge pages for a large block about to be filled (no-op for small
+ * blocks and where the system has no such advice). */
+void dt2_advise_huge(void *p, size_t bytes);
 int dt2_reserve_vertices(nof_dt2 *dt, nof_idx nv);
 int dt2_reserve_triangles(nof_dt2 *dt, nof_idx nt);
 int dt2_stack_push(nof_dt2 *dt, nof_idx h);

@@ -297,6 +297,11 @@ int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
         free(ks.before);
         return dt2_fail(dt, NOF_ENOMEM, "export_mesh: out of memory for %d triangles", (int)ne);
     }
+    /* fresh arrays filled once, front to back */
+    dt2_advise_huge(m->elem, 3 * sizeof *m->elem * (size_t)ne);
+    dt2_advise_huge(m->adj, 3 * sizeof *m->adj * (size_t)ne);
+    dt2_advise_huge(m->eregion, sizeof *m->eregion * (size_t)ne);
+    dt2_advise_huge(m->elock, sizeof *m->elock * (size_t)ne);
     nof_idx e = 0;
     for (nof_idx t = 0; t < dt->nt; t++) {
         if (!kept(&ks, t))

@@ -10,6 +10,7 @@
 typedef struct io_lines {
     const char *path;
     char *buf; /* whole file, NUL-terminated */
+    size_t map_len; /* > 0: buf is a mapping of that many bytes (io_lines_open) */
     size_t len, pos;
     int lineno;    /* line number of `line` (1-based) */
     char *line;    /* current line, comment stripped */
@@ -29,6 +30,9 @@ int io_need_line(io_lines *L, const char *what, nof_error *err);
 int io_int(io_lines *L, long *v, const char *what, nof_error *err);
 int io_real(io_lines *L, double *v, const char *what, nof_error *err); /* finite only */
 int io_has_token(io_lines *L);                   /* another token on the current line? */
+/* strtod's result and end pointer for every input (C locale), fast for plain decimals
+ * (io_number.c). */
+double io_strtod(const char *s, char **end);
 int io_end_of_line(io_lines *L, nof_error *err); /* error when tokens are left */
 /* "FILE:LINE: ..." for the current line (returns code). */
 int io_fail(io_lines *L, nof_error *err, int code, const char *fmt, ...) NOF_PRINTF(4, 5);

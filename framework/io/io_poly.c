@@ -31,6 +31,63 @@ int io_oom(const char *path, nof_error *err)
     return nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
 }
 
+/* One vertex line "id x y [z] [attributes] [marker]" read straight from the buffer, for
+ * the common case of plain numbers: 1 with the coordinates in x, L advanced past the line
+ * (and past blank and comment lines before it) exactly as io_next_line would; 0 with L
+ * untouched for anything else, which the general code then reads (and reports) as
+ * before.  The buffer is not written, so a mapped file stays shared with the page cache. */
+static int node_line_fast(io_lines *L, long want_id, int dim, long nextra, double *x)
+{
+    const char *p = L->buf + L->pos;
+    int lines = 1;
+    for (;;) { /* blank and comment lines, as io_next_line skips them */
+        while (*p == ' ' || *p == '\t' || *p == '\r')
+            p++;
+        if (*p == '#')
+            while (*p && *p != '\n')
+                p++;
+        if (*p != '\n')
+            break;
+        p++;
+        lines++;
+    }
+    long id = 0;
+    int nd = 0;
+    for (; *p >= '0' && *p <= '9' && nd < 10; p++, nd++)
+        id = 10 * id + (*p - '0');
+    if (nd == 0 || id != want_id)
+        return 0;
+    for (long k = 0; k < dim + nextra; k++) {
+        if (*p != ' ' && *p != '\t' && *p != ',' && *p != '\r')
+            return 0;
+        while (*p == ' ' || *p == '\t' || *p == ',' || *p == '\r')
+            p++;
+        /* a token strtod would read past whitespace from ('\v', '\f') is not plain */
+        if (!((*p >= '0' && *p <= '9') || *p == '-' || *p == '+' || *p == '.'))
+            return 0;
+        char *end;
+        double v = io_strtod(p, &end);
+        if (end == p || !isfinite(v))
+            return 0;
+        p = end;
+        if (k < dim)
+            x[k] = v;
+    }
+    while (*p == ' ' || *p == '\t' || *p == ',' || *p == '\r')
+        p++;
+    if (*p == '#')
+        while (*p && *p != '\n')
+            p++;
+    if (*p == '\n')
+        p++;
+    else if (*p != '\0')
+        return 0;
+    L->pos = (size_t)(p - L->buf);
+    L->lineno += lines;
+    L->line = L->cur = NULL;
+    return 1;
+}
+
 /* Node header "N dim nattr nmark" (header already current) and N node lines.  *base is the
  * first index (0 or 1); *dim_out the dimension.  The mesh is created here. */
 static int read_nodes(io_lines *L, nof_mesh **mp, long *base, io_geom_lines *gl, nof_error *err,
@@ -63,10 +120,16 @@ static int read_nodes(io_lines *L, nof_mesh **mp, long *base, io_geom_lines *gl,
     if (!gl->vert)
         return io_oom(L->path, err);
     for (long i = 0; i < n; i++) {
+        double x[3];
+        if (i > 0 && node_line_fast(L, *base + i, (int)dim, nattr + nmark, x)) {
+            if (nof_mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, NOF_PF_INPUT, NULL))
+                return io_oom(L->path, err);
+            gl->vert[i] = L->lineno;
+            continue;
+        }
         if ((rc = io_need_line(L, "a vertex line", err)))
             return rc;
         long id;
-        double x[3];
         if ((rc = io_int(L, &id, "vertex id", err)))
             return rc;
         if (i == 0) {

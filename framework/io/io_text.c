@@ -6,8 +6,35 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdint.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+/* Large regular files are mapped instead of read: the kernel maps its cached pages, no
+ * copy and no fresh zeroed memory (for a 47 MB .node that was a tenth of the whole run).
+ * The mapping is private and writable, so io_next_line can still terminate lines (a
+ * written page becomes a private copy); one more page past the end keeps the text
+ * NUL-terminated even when the size is a multiple of the page size.  (A file truncated by
+ * someone else while it is being read faults, as with any mapped file.) */
+#define IO_MAP_MIN ((size_t)1 << 20)
+
+static char *map_file(int fd, size_t len, size_t *map_len)
+{
+    size_t page = (size_t)sysconf(_SC_PAGESIZE);
+    size_t n = (len / page + 1) * page;
+    char *base = mmap(NULL, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (base == MAP_FAILED)
+        return NULL;
+    /* read-only while populating, or every page would be copied right away */
+    if (mmap(base, len, PROT_READ, MAP_PRIVATE | MAP_FIXED | MAP_POPULATE, fd, 0) == MAP_FAILED ||
+        mprotect(base, len, PROT_READ | PROT_WRITE) != 0) {
+        munmap(base, n);
+        return NULL;
+    }
+    *map_len = n;
+    return base;
+}
 
 int io_lines_open(io_lines *L, const char *path, nof_error *err)
 {
@@ -16,31 +43,44 @@ int io_lines_open(io_lines *L, const char *path, nof_error *err)
     FILE *f = fopen(path, "rb");
     if (!f)
         return nof_error_set(err, NOF_EIO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        size_t r = fread(buf + n, 1, cap - n - 1, f);
-        n += r;
-        if (n + 1 < cap)
-            break;
-        char *b = realloc(buf, cap * 2);
-        if (!b) {
-            free(buf);
-            buf = NULL;
-            break;
+    struct stat st;
+    char *buf = NULL;
+    size_t n = 0;
+    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && (uint64_t)st.st_size >= IO_MAP_MIN &&
+        (uint64_t)st.st_size < SIZE_MAX / 2) {
+        n = (size_t)st.st_size;
+        buf = map_file(fileno(f), n, &L->map_len);
+    }
+    if (buf) {
+        fclose(f);
+    } else {
+        size_t cap = 1 << 16;
+        n = 0;
+        buf = malloc(cap);
+        while (buf) {
+            size_t r = fread(buf + n, 1, cap - n - 1, f);
+            n += r;
+            if (n + 1 < cap)
+                break;
+            char *b = realloc(buf, cap * 2);
+            if (!b) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = b;
+            cap *= 2;
         }
-        buf = b;
-        cap *= 2;
+        int bad = ferror(f);
+        fclose(f);
+        if (!buf)
+            return nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
+        if (bad) {
+            free(buf);
+            return nof_error_set(err, NOF_EIO, "%s: read error", path);
+        }
+        buf[n] = '\0';
     }
-    int bad = ferror(f);
-    fclose(f);
-    if (!buf)
-        return nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
-    if (bad) {
-        free(buf);
-        return nof_error_set(err, NOF_EIO, "%s: read error", path);
-    }
-    buf[n] = '\0';
     if (memchr(buf, '\0', n))
         n = strlen(buf); /* a binary file: parse up to the first NUL, then fail there */
     L->buf = buf;
@@ -50,8 +90,12 @@ int io_lines_open(io_lines *L, const char *path, nof_error *err)
 
 void io_lines_close(io_lines *L)
 {
-    free(L->buf);
+    if (L->map_len)
+        munmap(L->buf, L->map_len);
+    else
+        free(L->buf);
     L->buf = NULL;
+    L->map_len = 0;
 }
 
 int io_next_line(io_lines *L)
@@ -150,7 +194,7 @@ int io_real(io_lines *L, double *v, const char *what, nof_error *err)
     if (!io_has_token(L))
         return io_fail(L, err, NOF_EPARSE, "missing %s", what);
     char *end;
-    double x = strtod(L->cur, &end);
+    double x = io_strtod(L->cur, &end);
     char t[40];
     if (end == L->cur || (*end && *end != ' ' && *end != '\t' && *end != ','))
         return io_fail(L, err, NOF_EPARSE, "expected a number %s, got '%s'", what,
