@@ -3,6 +3,9 @@
 #include "pipeline/pipeline.h"
 
 #include <libgen.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -541,8 +544,26 @@ static int run_stages(const nof_run_options *o, pipeline *p, nof_mesh *m, const 
     return 0;
 }
 
+/* The stages and the check allocate and free arrays of the mesh's size one after the
+ * other.  glibc maps every block above its (adaptive) threshold anew and unmaps it on
+ * free, so each stage pays the page faults of the last one again (a fifth of the time
+ * of a small run on a virtual machine): keep blocks up to 64 MB in the heap, and freed
+ * memory up to 128 MB in the process. */
+static void keep_freed_memory(void)
+{
+#ifdef __GLIBC__
+    static int done;
+    if (!done) {
+        mallopt(M_MMAP_THRESHOLD, 64 << 20);
+        mallopt(M_TRIM_THRESHOLD, 128 << 20);
+        done = 1;
+    }
+#endif
+}
+
 int nof_pipeline_run(const nof_run_options *o, nof_run_result *res, nof_error *err)
 {
+    keep_freed_memory();
     pipeline p = {0};
     nof_mesh *m = NULL;
     reference_geometry rg = {.stage = -1};
