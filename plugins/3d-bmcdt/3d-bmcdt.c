@@ -37,9 +37,12 @@ static int measure_input(const nof_host *h, nof_stage *st, const nof_mesh *m,
     nof_dt3 *dt = h->dt3->create();
     if (!dt)
         return h->fail(st, NOF_ENOMEM, "out of memory");
+    nof_idx structural = 0;
     int rc = h->dt3->from_mesh(dt, m);
     if (!rc)
-        rc = h->dt3->validate(dt, 1, nondelaunay);
+        rc = h->dt3->validate(dt, 0, &structural);
+    if (!rc) /* the structure is sound: now count the faces that are not Delaunay */
+        h->dt3->validate(dt, 1, nondelaunay);
     if (rc) {
         rc = h->fail(st, rc, "the input tetrahedra: %s", h->dt3->error(dt));
         h->dt3->destroy(dt);
