@@ -58,10 +58,36 @@ static int has_id(const nof_idx *ids, int n, nof_idx v)
     return 0;
 }
 
+/* An edge of t (orientation sign st) whose line has u on its outer side: every vertex of
+ * u strictly outside, or on the line and one of the edge's own end points (by id).  Then
+ * t and u share at most that vertex or edge, which the conflict test excuses. */
+static int separated_by_edge(const nof_predicates *p, const double *const t[3],
+                             const nof_idx it[3], double st, const double *const u[3],
+                             const nof_idx iu[3])
+{
+    for (int i = 0; i < 3; i++) {
+        int k = (i + 1) % 3, out = 1;
+        for (int j = 0; j < 3 && out; j++) {
+            double o = st * p->orient2d(t[i], t[k], u[j]);
+            out = o < 0 || (o == 0 && (iu[j] == it[i] || iu[j] == it[k]));
+        }
+        if (out)
+            return 1;
+    }
+    return 0;
+}
+
 int noffset2d_tri_tri_conflict(const nof_predicates *p, const double *const t[3],
                                const nof_idx it[3], const double *const u[3],
                                const nof_idx iu[3])
 {
+    /* most stored triangles near a candidate are its neighbours: a separating edge line
+     * (a few exact signs) settles them before the full test */
+    double st = p->orient2d(t[0], t[1], t[2]), su = p->orient2d(u[0], u[1], u[2]);
+    if (st != 0 && su != 0 &&
+        (separated_by_edge(p, t, it, st > 0 ? 1 : -1, u, iu) ||
+         separated_by_edge(p, u, iu, su > 0 ? 1 : -1, t, it)))
+        return 0;
     /* closed triangles meet iff an edge pair meets or a vertex of one lies in the other;
      * shared vertices and edges are excused by the id-aware tests */
     for (int i = 0; i < 3; i++) {

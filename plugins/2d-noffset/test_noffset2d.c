@@ -261,6 +261,61 @@ static int flow(nof_mesh *m, const char *np, const char *sizing, double area,
     return ok;
 }
 
+/* the full test (vertex in triangle, edge pairs), without the separating-line shortcut */
+static int tri_tri_reference(const double *const t[3], const nof_idx it[3],
+                             const double *const u[3], const nof_idx iu[3])
+{
+    for (int i = 0; i < 3; i++) {
+        int t_in_u = it[i] == iu[0] || it[i] == iu[1] || it[i] == iu[2];
+        int u_in_t = iu[i] == it[0] || iu[i] == it[1] || iu[i] == it[2];
+        if (!t_in_u && noffset2d_point_in_closed_triangle(P(), u, t[i]))
+            return 1;
+        if (!u_in_t && noffset2d_point_in_closed_triangle(P(), t, u[i]))
+            return 1;
+    }
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (noffset2d_seg_seg_conflict(P(), t[i], it[i], t[(i + 1) % 3], it[(i + 1) % 3],
+                                           u[j], iu[j], u[(j + 1) % 3], iu[(j + 1) % 3]))
+                return 1;
+    return 0;
+}
+
+/* triangles on a small integer grid (many collinear and coincident points, shared
+ * vertices and edges by id, both orientations): the shortcut never changes the answer */
+static void test_tri_tri_shortcut_matches_full_test(void **state)
+{
+    (void)state;
+    srand(11);
+    double pts[25][2];
+    for (int i = 0; i < 25; i++) {
+        pts[i][0] = i % 5;
+        pts[i][1] = i / 5;
+    }
+    int conflicts = 0;
+    for (int n = 0; n < 20000; n++) {
+        nof_idx it[3], iu[3];
+        for (int k = 0; k < 3; k++) {
+            it[k] = rand() % 25;
+            iu[k] = rand() % 25;
+        }
+        if (rand() % 2) /* a shared edge */
+            iu[0] = it[0], iu[1] = it[1];
+        else if (rand() % 2) /* a shared vertex */
+            iu[0] = it[0];
+        if (it[0] == it[1] || it[1] == it[2] || it[0] == it[2] || iu[0] == iu[1] ||
+            iu[1] == iu[2] || iu[0] == iu[2])
+            continue;
+        const double *t[3] = {pts[it[0]], pts[it[1]], pts[it[2]]};
+        const double *u[3] = {pts[iu[0]], pts[iu[1]], pts[iu[2]]};
+        int want = tri_tri_reference(t, it, u, iu);
+        assert_int_equal(noffset2d_tri_tri_conflict(P(), t, it, u, iu), want);
+        assert_int_equal(noffset2d_tri_tri_conflict(P(), u, iu, t, it), want);
+        conflicts += want;
+    }
+    assert_true(conflicts > 1000); /* both answers were exercised */
+}
+
 static void test_straight_front_thickness(void **state)
 {
     (void)state;
@@ -692,6 +747,7 @@ int main(void)
         cmocka_unit_test(test_corner_rule),
         cmocka_unit_test(test_boxes_match_brute_force),
         cmocka_unit_test(test_conflicts),
+        cmocka_unit_test(test_tri_tri_shortcut_matches_full_test),
         cmocka_unit_test(test_straight_front_thickness),
         cmocka_unit_test(test_corner_beyond_270_gets_two_images),
         cmocka_unit_test(test_twist_collapses_into_triangles),
