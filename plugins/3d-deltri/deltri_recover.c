@@ -52,6 +52,12 @@ typedef struct deltri {
     const double *seed_xyz;
     const int32_t *seed_region;
     nof_idx nseeds;
+    /* Passes after the first look only at what the last batch can have changed: a surface
+     * triangle or edge whose neighbourhood a Bowyer-Watson cavity touched has all its
+     * vertices on the cavity, hence next to a new point (near_new); all_dirty: look at all */
+    uint8_t *near_new;
+    nof_idx near_cap;
+    int all_dirty;
 } deltri;
 
 static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
@@ -172,6 +178,28 @@ static int edge_ok(deltri *d, nof_idx a, nof_idx b, int *rc)
             return 1;
     }
     return 1;
+}
+
+static int dirty(const deltri *d, nof_idx v) { return d->all_dirty || d->near_new[v]; }
+
+/* near_new := the vertices of the tetrahedra that have a point with id >= id0. */
+static int mark_near_new(deltri *d, nof_idx id0)
+{
+    const nof_host *h = d->h;
+    nof_idx np = h->dt3->npoints(d->dt), nslots = h->dt3->tet_slots(d->dt);
+    if (grow((void **)&d->near_new, &d->near_cap, np, 1))
+        return h->fail(d->st, NOF_ENOMEM, "out of memory");
+    memset(d->near_new, 0, (size_t)np);
+    for (nof_idx t = 0; t < nslots; t++) {
+        nof_idx v[4];
+        if (h->dt3->tet(d->dt, t, v, NULL, NULL))
+            continue;
+        if (v[0] >= id0 || v[1] >= id0 || v[2] >= id0 || v[3] >= id0)
+            for (int i = 0; i < 4; i++)
+                d->near_new[v[i]] = 1;
+    }
+    d->all_dirty = 0;
+    return 0;
 }
 
 static int queue_split(deltri *d, nof_idx a, nof_idx b)
@@ -302,29 +330,44 @@ typedef struct edge_rec {
     nof_idx a, b, tri;
 } edge_rec;
 
-static int cmp_edge(const void *x, const void *y)
-{
-    const edge_rec *p = x, *q = y;
-    if (p->a != q->a)
-        return p->a < q->a ? -1 : 1;
-    if (p->b != q->b)
-        return p->b < q->b ? -1 : 1;
-    return p->tri < q->tri ? -1 : p->tri > q->tri;
-}
-
+/* The surface's edges, each occurrence (a < b, triangle), in (a, b, tri) order: a counting
+ * sort by a (ids are dense), then the few edges of each a by (b, tri). */
 static edge_rec *surface_edges(deltri *d, size_t *ne)
 {
-    nof_idx n = d->s.n;
-    edge_rec *e = malloc(3 * (size_t)(n ? n : 1) * sizeof *e);
-    if (!e)
+    nof_idx n = d->s.n, np = d->h->dt3->npoints(d->dt);
+    size_t m = 3 * (size_t)n;
+    edge_rec *e = malloc((m ? m : 1) * sizeof *e);
+    size_t *start = calloc((size_t)np + 1, sizeof *start);
+    if (!e || !start) {
+        free(e);
+        free(start);
         return NULL;
+    }
+    for (size_t q = 0; q < m; q++) {
+        nof_idx a = d->s.tri[q], b = d->s.tri[q % 3 == 2 ? q - 2 : q + 1];
+        start[(a < b ? a : b) + 1]++;
+    }
+    for (nof_idx v = 0; v < np; v++)
+        start[v + 1] += start[v];
     for (nof_idx i = 0; i < n; i++)
         for (int k = 0; k < 3; k++) {
             nof_idx a = d->s.tri[3 * i + k], b = d->s.tri[3 * i + (k + 1) % 3];
-            e[3 * i + k] = (edge_rec){a < b ? a : b, a < b ? b : a, i};
+            e[start[a < b ? a : b]++] = (edge_rec){a < b ? a : b, a < b ? b : a, i};
         }
-    *ne = 3 * (size_t)n;
-    qsort(e, *ne, sizeof *e, cmp_edge);
+    /* start[v] is now the end of v's run: insertion sort each run by (b, tri) */
+    for (nof_idx v = 0, lo = 0; v < np; lo = (nof_idx)start[v++]) {
+        for (size_t q = (size_t)lo + 1; q < start[v]; q++) {
+            edge_rec x = e[q];
+            size_t r = q;
+            while (r > (size_t)lo && (e[r - 1].b > x.b || (e[r - 1].b == x.b && e[r - 1].tri > x.tri))) {
+                e[r] = e[r - 1];
+                r--;
+            }
+            e[r] = x;
+        }
+    }
+    free(start);
+    *ne = m;
     return e;
 }
 
@@ -359,6 +402,11 @@ static int opposite_in_plane(const deltri *d, nof_idx a, nof_idx b, nof_idx c, n
  * facet's size; the boundary triangles do not say which facet they came from), 0 not. */
 static int coplanar_pair(const deltri *d, nof_idx a, nof_idx b, nof_idx c, nof_idx x)
 {
+    /* axis-aligned facets, the common case: exactly flat without the exact predicate (four
+     * coplanar points are its slowest input) */
+    for (int k = 0; k < 3; k++)
+        if (P(d, a)[k] == P(d, b)[k] && P(d, a)[k] == P(d, c)[k] && P(d, a)[k] == P(d, x)[k])
+            return 2;
     double o = d->h->pred->orient3d(P(d, a), P(d, b), P(d, c), P(d, x));
     if (o == 0)
         return 2;
@@ -410,6 +458,8 @@ static int flip_surface(deltri *d)
                     opposite_in_plane(d, a, b, c, x) && opposite_in_plane(d, c, x, a, b)) {
                     t0[0] = c, t0[1] = a, t0[2] = x;
                     t1[0] = x, t1[1] = b, t1[2] = c;
+                    if (!d->all_dirty)
+                        d->near_new[a] = d->near_new[b] = d->near_new[c] = d->near_new[x] = 1;
                     touched[e[i].tri] = touched[e[i + 1].tri] = 1;
                     flipped = 1;
                 }
@@ -437,7 +487,8 @@ static int fold_pass(deltri *d, int *changed)
             j++;
         /* a constraint edge, or a diagonal that is not exactly flat (a feature edge of the
          * BMCDT all the same) */
-        if (flippable(d, e, i, j) != 2 && !edge_ok(d, e[i].a, e[i].b, &rc) && !rc) {
+        if ((dirty(d, e[i].a) || dirty(d, e[i].b)) && flippable(d, e, i, j) != 2 &&
+            !edge_ok(d, e[i].a, e[i].b, &rc) && !rc) {
             rc = queue_split(d, e[i].a, e[i].b);
             *changed = 1;
         }
@@ -462,6 +513,7 @@ static double hglob(deltri *d, int32_t marker, int32_t left, int32_t right)
 
 static int recover(deltri *d)
 {
+    d->all_dirty = 1;
     for (int changed = 1, pass = 0; changed; pass++) {
         changed = 0;
         d->h->log(d->st, NOF_LOG_DEBUG, "recovery pass %d: %d surface triangles, %lld Steiner "
@@ -471,6 +523,8 @@ static int recover(deltri *d)
             rc = fold_pass(d, &changed);
         for (nof_idx i = 0; i < d->s.n && !rc; i++) {
             const nof_idx *t = d->s.tri + 3 * i;
+            if (!dirty(d, t[0]) && !dirty(d, t[1]) && !dirty(d, t[2]))
+                continue;
             int k = (int)longest_edge(d, t);
             double h = d->s.hmax[i];
             int too_long = dist2(P(d, t[k]), P(d, t[(k + 1) % 3])) > h * h;
@@ -481,8 +535,11 @@ static int recover(deltri *d)
             rc = queue_split(d, t[k], t[(k + 1) % 3]);
             changed = 1;
         }
+        nof_idx id0 = d->h->dt3->npoints(d->dt);
         if (!rc && changed)
             rc = apply_splits(d);
+        if (!rc && changed)
+            rc = mark_near_new(d, id0);
         if (rc)
             return rc;
     }
@@ -827,6 +884,7 @@ out:
     free(d.s.flags);
     free(d.s.hmax);
     free(d.sp);
+    free(d.near_new);
     h->dt3->destroy(dt);
     return rc;
 }
