@@ -545,16 +545,18 @@ static int run_stages(const nof_run_options *o, pipeline *p, nof_mesh *m, const 
 }
 
 /* The stages and the check allocate and free arrays of the mesh's size one after the
- * other.  glibc maps every block above its (adaptive) threshold anew and unmaps it on
- * free, so each stage pays the page faults of the last one again (a fifth of the time
- * of a small run on a virtual machine): keep blocks up to 64 MB in the heap, and freed
- * memory up to 128 MB in the process. */
+ * other, and a first touch of fresh memory is costly (25 us a page on a virtual
+ * machine: a fifth of a small run).  glibc's adaptive threshold maps a block anew and
+ * unmaps it on free, and trims the heap, so each stage page-faults the memory of the
+ * last one again: keep blocks up to 4 MB in the heap and freed memory up to 128 MB in
+ * the process.  Larger blocks stay mapped (realloc moves them by remapping; from the
+ * heap, growing arrays fragment it: 35% more peak memory at 64 MB). */
 static void keep_freed_memory(void)
 {
 #ifdef __GLIBC__
     static int done;
     if (!done) {
-        mallopt(M_MMAP_THRESHOLD, 64 << 20);
+        mallopt(M_MMAP_THRESHOLD, 4 << 20);
         mallopt(M_TRIM_THRESHOLD, 128 << 20);
         done = 1;
     }
