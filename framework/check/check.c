@@ -12,7 +12,7 @@ const double *chk_point(const chk_ctx *c, nof_idx i) { return c->X + (size_t)c->
 void chk_flag(chk_ctx *c, int64_t t, uint32_t bit)
 {
     if (c->flags && t >= 0)
-        c->flags[c->torig[t]] |= (int32_t)bit;
+        c->flags[chk_orig(c, t)] |= (int32_t)bit;
 }
 
 int chk_offender(chk_ctx *c, nof_check_offender **list, int32_t *n,
@@ -220,6 +220,15 @@ static void split_prism(const nof_idx *v, nof_idx tets[3][4])
 static int build_simplices(chk_ctx *c)
 {
     const nof_mesh *m = c->m;
+    if (m->ncell == 0 && m->eregion) { /* the mesh's own arrays: no copy */
+        c->nt = m->ne;
+        c->tv = m->elem;
+        c->treg = m->eregion;
+        c->torig = NULL;
+        c->r->bad_cells = 0;
+        c->r->cell_simplices = 0;
+        return 0;
+    }
     tri_list l = {0};
     l.nv = c->nv;
     int rc = 0;
@@ -260,9 +269,9 @@ static int build_simplices(chk_ctx *c)
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     }
     c->nt = l.n;
-    c->tv = l.v;
-    c->treg = l.reg;
-    c->torig = l.orig;
+    c->tv = c->owned[0] = l.v;
+    c->treg = c->owned[1] = l.reg;
+    c->torig = c->owned[2] = l.orig;
     c->r->bad_cells = bad_cells;
     c->r->cell_simplices = l.n - m->ne;
     return 0;
@@ -272,7 +281,7 @@ static int build_simplices(chk_ctx *c)
 
 typedef struct facet_rec {
     nof_idx v[3];
-    int64_t tf; /* t * nv + f */
+    uint32_t tf; /* t * nv + f (16 bytes a record: the records are the check's peak) */
 } facet_rec;
 
 static int cmp_key(const nof_idx *a, const nof_idx *b)
@@ -325,6 +334,9 @@ static int build_facets(chk_ctx *c)
 {
     int nv = c->nv, d = c->dim;
     size_t nrec = (size_t)c->nt * (size_t)nv;
+    if (nrec > UINT32_MAX)
+        return nof_error_set(c->err, NOF_EUNSUP, "check: more than %u element faces",
+                             (unsigned)UINT32_MAX);
     facet_rec *rec = malloc((nrec + 1) * sizeof *rec);
     c->tface = malloc((nrec + 1) * sizeof *c->tface);
     if (!rec || !c->tface) {
@@ -359,7 +371,7 @@ static int build_facets(chk_ctx *c)
             if (d == 2)
                 r.v[2] = NOF_NONE;
             sort_key(r.v, d);
-            r.tf = t * nv + f;
+            r.tf = (uint32_t)(t * nv + f);
             rec[bucket[r.v[0]]++] = r;
         }
     for (size_t lo = 0, p = 0; p < (size_t)c->np; p++) { /* bucket[p]: end of bucket p */
@@ -538,9 +550,8 @@ static int validate_input(const nof_mesh *m, nof_error *err)
 
 static void ctx_free(chk_ctx *c)
 {
-    free(c->tv);
-    free(c->treg);
-    free(c->torig);
+    for (int k = 0; k < 3; k++)
+        free(c->owned[k]);
     free(c->tsign);
     free(c->tface);
     free(c->fc);

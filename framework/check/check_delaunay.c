@@ -181,7 +181,7 @@ static int elements(chk_ctx *c)
         if (c->tsign[t] <= 0)
             continue; /* inverted / degenerate: a validity failure already */
         sphere_query s = {.c = c, .kind = 0, .v = c->tv + t * c->nv, .nv = c->nv};
-        s.worst.element = c->torig[t];
+        s.worst.element = chk_orig(c, t);
         s.worst.a = s.worst.b = s.worst.c = NOF_NONE;
         run_query(&s);
         r->cospherical_pairs += s.on;
@@ -205,7 +205,7 @@ static int facets(chk_ctx *c)
         if (!(f->kind & CHK_FK_BOUNDARY))
             continue;
         sphere_query s = {.c = c, .kind = 1, .v = f->v, .nv = c->dim};
-        s.worst.element = c->torig[f->t[0]];
+        s.worst.element = chk_orig(c, f->t[0]);
         s.worst.a = f->v[0];
         s.worst.b = f->v[1];
         s.worst.c = c->dim == 3 ? f->v[2] : NOF_NONE;
@@ -289,7 +289,7 @@ static int feature_edges(chk_ctx *c)
                         if (c->tv[t * c->nv + q] == v[1]) {
                             chk_flag(c, t, NOF_CHECK_F_FEATURE);
                             if (s.worst.element == NOF_NONE)
-                                s.worst.element = c->torig[t];
+                                s.worst.element = chk_orig(c, t);
                         }
                 }
                 if (chk_offender(c, &r->feature_off, &r->n_feature_off, &s.worst)) {

@@ -80,9 +80,11 @@ typedef struct chk_ctx {
 
     /* simplices: the mesh's, then the pieces of its cells */
     int64_t nt;
-    nof_idx *tv;        /* nt * nv */
-    int32_t *treg;
-    int64_t *torig;     /* index into the flag array (simplex t, or ne + cell k) */
+    const nof_idx *tv;  /* nt * nv */
+    const int32_t *treg;
+    int64_t *torig;     /* index into the flag array (simplex t, or ne + cell k); NULL:
+                         * no cells, simplex t is element t (see chk_orig) */
+    void *owned[3];     /* tv, treg, torig when they are copies (freed with the context) */
     int8_t *tsign;      /* exact orientation sign */
     int64_t *tface;     /* nt * nv: facet index of each local face */
 
@@ -98,6 +100,8 @@ typedef struct chk_ctx {
 } chk_ctx;
 
 const double *chk_point(const chk_ctx *c, nof_idx i);
+/* The element (flag index) simplex t comes from. */
+static inline int64_t chk_orig(const chk_ctx *c, int64_t t) { return c->torig ? c->torig[t] : t; }
 /* Index of the facet with the sorted vertices key, or -1. */
 int64_t chk_find_facet(const chk_ctx *c, const nof_idx *key);
 void chk_flag(chk_ctx *c, int64_t t, uint32_t bit);

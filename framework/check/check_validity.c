@@ -809,7 +809,7 @@ int chk_validity(chk_ctx *c)
         if (!pieces)
             return NOMEM(c);
         for (int64_t t = c->m->ne; t < c->nt; t++)
-            pieces[c->torig[t] - c->m->ne]++;
+            pieces[chk_orig(c, t) - c->m->ne]++;
         for (nof_idx k = 0; k < c->m->ncell; k++) {
             nof_idx n = c->m->cell_off[k + 1] - c->m->cell_off[k];
             int64_t want = c->dim == 2 ? n - 2 : 3;
