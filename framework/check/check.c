@@ -281,7 +281,7 @@ static int build_simplices(chk_ctx *c)
 
 typedef struct facet_rec {
     nof_idx v[3];
-    uint32_t tf; /* t * nv + f (16 bytes a record: the records are the check's peak) */
+    int32_t tf; /* t * nv + f (16 bytes a record: the records are the check's peak) */
 } facet_rec;
 
 static int cmp_key(const nof_idx *a, const nof_idx *b)
@@ -334,9 +334,9 @@ static int build_facets(chk_ctx *c)
 {
     int nv = c->nv, d = c->dim;
     size_t nrec = (size_t)c->nt * (size_t)nv;
-    if (nrec > UINT32_MAX)
-        return nof_error_set(c->err, NOF_EUNSUP, "check: more than %u element faces",
-                             (unsigned)UINT32_MAX);
+    if (nrec > INT32_MAX) /* face and simplex indices are 32-bit */
+        return nof_error_set(c->err, NOF_EUNSUP, "check: more than %d element faces",
+                             (int)INT32_MAX);
     facet_rec *rec = malloc((nrec + 1) * sizeof *rec);
     c->tface = malloc((nrec + 1) * sizeof *c->tface);
     if (!rec || !c->tface) {
@@ -371,7 +371,7 @@ static int build_facets(chk_ctx *c)
             if (d == 2)
                 r.v[2] = NOF_NONE;
             sort_key(r.v, d);
-            r.tf = (uint32_t)(t * nv + f);
+            r.tf = (int32_t)(t * nv + f);
             rec[bucket[r.v[0]]++] = r;
         }
     for (size_t lo = 0, p = 0; p < (size_t)c->np; p++) { /* bucket[p]: end of bucket p */
@@ -415,7 +415,7 @@ static int build_facets(chk_ctx *c)
             c->r->nonmanifold_facets++;
         }
         for (size_t q = i; q < j; q++) {
-            c->tface[rec[q].tf] = nf;
+            c->tface[rec[q].tf] = (int32_t)nf;
             if (j - i > 2)
                 chk_flag(c, rec[q].tf / nv, NOF_CHECK_F_NONMANIFOLD);
         }
@@ -480,7 +480,7 @@ static int build_incidence(chk_ctx *c)
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     memcpy(fill, c->vstart, ((size_t)c->np + 1) * sizeof *fill);
     for (int64_t i = 0; i < c->nt * nv; i++)
-        c->vinc[fill[c->tv[i]]++] = i / nv;
+        c->vinc[fill[c->tv[i]]++] = (int32_t)(i / nv);
     free(fill);
     int64_t used = 0;
     for (nof_idx p = 0; p < c->np; p++)

@@ -86,14 +86,14 @@ typedef struct chk_ctx {
                          * no cells, simplex t is element t (see chk_orig) */
     void *owned[3];     /* tv, treg, torig when they are copies (freed with the context) */
     int8_t *tsign;      /* exact orientation sign */
-    int64_t *tface;     /* nt * nv: facet index of each local face */
+    int32_t *tface;     /* nt * nv: facet index of each local face */
 
     int64_t nf;
     chk_facet *fc;      /* sorted by vertices */
 
     uint8_t *used;      /* np: point is a vertex of some element */
     int64_t *vstart;    /* point -> incident simplices (CSR, np + 1) */
-    int64_t *vinc;
+    int32_t *vinc;      /* (nt * nv < 2^31, see build_facets) */
     chk_grid grid;
     int32_t *flags;     /* r->flags or a scratch array */
     int max_off;
