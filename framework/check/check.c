@@ -400,14 +400,14 @@ static int build_facets(chk_ctx *c)
             j++;
         chk_facet *f = &c->fc[nf];
         memcpy(f->v, rec[i].v, sizeof f->v);
-        f->t[0] = rec[i].tf / nv;
+        f->t[0] = (int32_t)(rec[i].tf / nv);
         f->f[0] = (int8_t)(rec[i].tf % nv);
         f->t[1] = -1;
         f->f[1] = -1;
         f->marker = NOF_NONE;
         f->kind = 0;
         if (j - i >= 2) {
-            f->t[1] = rec[i + 1].tf / nv;
+            f->t[1] = (int32_t)(rec[i + 1].tf / nv);
             f->f[1] = (int8_t)(rec[i + 1].tf % nv);
         }
         if (j - i > 2) {

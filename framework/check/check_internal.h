@@ -54,11 +54,11 @@ int chk_grid_ball(const chk_grid *g, const double *c, double radius, chk_visit_f
 /* ---- the checked triangulation (check.c) -------------------------------------------- */
 
 /* A facet (edge in 2D, triangle in 3D) of the triangulation, vertices sorted. */
-typedef struct chk_facet {
+typedef struct chk_facet { /* 28 bytes */
     nof_idx v[3];     /* sorted; v[2] = NOF_NONE in 2D */
-    int64_t t[2];     /* elements on the two sides (t[1] = -1: hull facet) */
-    int8_t f[2];      /* local face index in each element */
+    int32_t t[2];     /* simplices on the two sides (t[1] = -1: hull facet) */
     int32_t marker;   /* marker of the explicit boundary entity, NOF_NONE otherwise */
+    int8_t f[2];      /* local face index in each element */
     uint8_t kind;     /* CHK_FK_* bits */
 } chk_facet;
 
