@@ -228,6 +228,23 @@ static double size_at(const surf *s, const nof_idx *list, nof_idx n, const doubl
     return fmin(best, s->c * l);
 }
 
+/* Is the size at x (as size_at) below L?  Stops at the first term below it. */
+static int size_below(const surf *s, const nof_idx *list, nof_idx n, const double *x, double L)
+{
+    for (nof_idx j = 0; j < s->nf; j++) {
+        const facet *G = s->f + j;
+        if (G->hglob >= L || G->hglob + s->g * box_dist(x, G->lo, G->hi) >= L)
+            continue;
+        for (nof_idx q = 0; q < G->nprim; q++) {
+            const prim *p = s->pr + G->prim0 + q;
+            if (G->hglob + s->g * box_dist(x, p->lo, p->hi) < L &&
+                G->hglob + s->g * prim_dist(s, p, x) < L)
+                return 1;
+        }
+    }
+    return nearest(s, list, n, x, L / s->c) < L / s->c;
+}
+
 /* ---- tables ---- */
 
 static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
@@ -1007,16 +1024,28 @@ static int facet_refine(facet_work *w)
 {
     surf *s = w->s;
     const nof_dt2_api *k = s->h->dt2;
-    for (int sweep = 0, changed = 1; changed; sweep++) {
+    nof_idx *good = NULL, good_cap = 0; /* per slot: the vertices it was found good with */
+    int rc = 0;
+    for (int changed = 1; changed && !rc;) {
         changed = 0;
-        for (nof_idx t = 0; t < k->ntriangles(w->dt); t++) {
+        for (nof_idx t = 0; t < k->ntriangles(w->dt) && !rc; t++) {
             if (k->is_infinite(w->dt, t) || k->tri_label(w->dt, t) != INSIDE)
                 continue;
             nof_idx v[3];
+            for (int i = 0; i < 3; i++)
+                v[i] = k->tri_vertex(w->dt, t, i);
+            if (t < good_cap / 3 && !memcmp(good + 3 * (size_t)t, v, sizeof v))
+                continue; /* unchanged since it was found good */
+            nof_idx old_cap = good_cap;
+            if (grow((void **)&good, &good_cap, 3 * (t + 1), sizeof *good)) {
+                rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+                break;
+            }
+            memset(good + old_cap, 0xff, (size_t)(good_cap - old_cap) * sizeof *good);
+            memset(good + 3 * (size_t)t, 0xff, 3 * sizeof *good);
             const double *p[3];
             double x3[3][3];
             for (int i = 0; i < 3; i++) {
-                v[i] = k->tri_vertex(w->dt, t, i);
                 p[i] = k->vertex_xy(w->dt, v[i]);
                 vertex3d(w, v[i], x3[i]);
             }
@@ -1033,8 +1062,7 @@ static int facet_refine(facet_work *w)
             double g[3];
             for (int q = 0; q < 3; q++)
                 g[q] = (x3[0][q] + x3[1][q] + x3[2][q]) / 3;
-            double hx = size_at(s, w->F->lfs, w->F->nlfs, g);
-            int too_large = lfree > fmax(hx, lcons);
+            int too_large = lfree > lcons && size_below(s, w->F->lfs, w->F->nlfs, g, lfree);
             /* circumcentre */
             double bx = p[1][0] - p[0][0], by = p[1][1] - p[0][1], cx = p[2][0] - p[0][0],
                    cy = p[2][1] - p[0][1], d = 2 * (bx * cy - by * cx);
@@ -1042,42 +1070,42 @@ static int facet_refine(facet_work *w)
             double ux = (cy * b2 - by * c2) / d, uy = (bx * c2 - cx * b2) / d;
             double cc[2] = {p[0][0] + ux, p[0][1] + uy}, R = hypot(ux, uy);
             int poor = s->quality > 0 && R > s->quality * lmin;
-            int rc = 0;
-            int cc_ok = -1; /* unknown */
             int sphere = 0;
             if (!too_large && !poor) {
                 /* the equatorial sphere must not reach a feature not incident to the facet */
                 double c3[3];
                 to3d(&w->fr, cc, c3);
-                if (nearest(s, w->F->lfs, w->F->nlfs, c3, R) < R)
-                    sphere = 1;
+                sphere = nearest(s, w->F->lfs, w->F->nlfs, c3, R) < R;
             }
-            if (!too_large && !poor && !sphere)
+            if (!too_large && !poor && !sphere) {
+                memcpy(good + 3 * (size_t)t, v, sizeof v);
                 continue;
-            cc_ok = insertable(w, t, cc, 1, &rc);
-            if (rc)
-                return fw_fail(w, rc, "refinement");
-            if (cc_ok) {
+            }
+            if (insertable(w, t, cc, 1, &rc)) {
                 if ((rc = insert_at(w, t, cc)))
-                    return rc;
+                    break;
                 changed = 1;
                 continue;
+            }
+            if (rc) {
+                rc = fw_fail(w, rc, "refinement");
+                break;
             }
             if (!too_large)
                 continue; /* quality and spheres only where the circumcentre may go */
             double gc[2] = {(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3};
             if (!insertable(w, t, gc, 0, &rc)) {
                 if (rc)
-                    return fw_fail(w, rc, "refinement");
+                    rc = fw_fail(w, rc, "refinement");
                 continue;
             }
             if ((rc = insert_at(w, t, gc)))
-                return rc;
+                break;
             changed = 1;
         }
-        (void)sweep;
     }
-    return 0;
+    free(good);
+    return rc;
 }
 
 /* The inside triangles as boundary entities of the facet, oriented as its reference
