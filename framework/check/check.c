@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "check/check_internal.h"
 #include "predicates/predicates.h"
@@ -13,6 +14,51 @@ void chk_flag(chk_ctx *c, int64_t t, uint32_t bit)
 {
     if (c->flags && t >= 0)
         c->flags[chk_orig(c, t)] |= (int32_t)bit;
+}
+
+/* The facet and incidence arrays are the check's largest (tens of bytes a triangle) and
+ * are touched once, in random order: on a virtual machine the first touch of a 4 KB
+ * page costs about 25 us, so blocks above 4 MB are mapped with transparent huge pages
+ * where the system offers them (madvise mode), a fault per 2 MB.  A 64-byte header
+ * keeps the mapping's base and length (0: from malloc). */
+#define BIG_HEADER 64
+#define BIG_MIN ((size_t)4 << 20)
+
+void *chk_big_alloc(size_t n)
+{
+    if (n > SIZE_MAX - 2 * BIG_HEADER - ((size_t)2 << 20))
+        return NULL;
+    unsigned char *base;
+    size_t len = 0;
+    if (n + BIG_HEADER < BIG_MIN) {
+        base = malloc(n + BIG_HEADER);
+        if (!base)
+            return NULL;
+    } else {
+        len = n + BIG_HEADER;
+        void *map = mmap(NULL, len, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (map == MAP_FAILED)
+            return NULL;
+#ifdef MADV_HUGEPAGE
+        madvise(map, len, MADV_HUGEPAGE); /* a hint: without it, plain pages */
+#endif
+        base = map;
+    }
+    memcpy(base, &len, sizeof len);
+    return base + BIG_HEADER;
+}
+
+void chk_big_free(void *p)
+{
+    if (!p)
+        return;
+    unsigned char *base = (unsigned char *)p - BIG_HEADER;
+    size_t len;
+    memcpy(&len, base, sizeof len);
+    if (len)
+        munmap(base, len);
+    else
+        free(base);
 }
 
 int chk_offender(chk_ctx *c, nof_check_offender **list, int32_t *n,
@@ -337,10 +383,10 @@ static int build_facets(chk_ctx *c)
     if (nrec > INT32_MAX) /* face and simplex indices are 32-bit */
         return nof_error_set(c->err, NOF_EUNSUP, "check: more than %d element faces",
                              (int)INT32_MAX);
-    facet_rec *rec = malloc((nrec + 1) * sizeof *rec);
-    c->tface = malloc((nrec + 1) * sizeof *c->tface);
+    facet_rec *rec = chk_big_alloc((nrec + 1) * sizeof *rec);
+    c->tface = chk_big_alloc((nrec + 1) * sizeof *c->tface);
     if (!rec || !c->tface) {
-        free(rec);
+        chk_big_free(rec);
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     }
     /* sorted by (key, tf) in linear time: a counting sort on the smallest vertex (facets
@@ -348,7 +394,7 @@ static int build_facets(chk_ctx *c)
      * one vertex, a handful unless the vertex is a fan's centre) by insertion or qsort */
     int64_t *bucket = calloc((size_t)c->np + 2, sizeof *bucket);
     if (!bucket) {
-        free(rec);
+        chk_big_free(rec);
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     }
     for (int64_t t = 0; t < c->nt; t++)
@@ -388,9 +434,9 @@ static int build_facets(chk_ctx *c)
         lo = hi;
     }
     free(bucket);
-    c->fc = malloc((nrec + 1) * sizeof *c->fc);
+    c->fc = chk_big_alloc((nrec + 1) * sizeof *c->fc);
     if (!c->fc) {
-        free(rec);
+        chk_big_free(rec);
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     }
     int64_t nf = 0;
@@ -426,7 +472,7 @@ static int build_facets(chk_ctx *c)
         nf++;
         i = j;
     }
-    free(rec);
+    chk_big_free(rec);
     c->nf = nf;
     /* explicit boundary entities of the mesh (those with a marker count as boundary) */
     const nof_mesh *m = c->m;
@@ -466,7 +512,7 @@ static int build_incidence(chk_ctx *c)
     int nv = c->nv;
     c->used = calloc((size_t)c->np + 1, 1);
     c->vstart = calloc((size_t)c->np + 2, sizeof *c->vstart);
-    c->vinc = malloc(((size_t)c->nt * nv + 1) * sizeof *c->vinc);
+    c->vinc = chk_big_alloc(((size_t)c->nt * nv + 1) * sizeof *c->vinc);
     if (!c->used || !c->vstart || !c->vinc)
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     for (int64_t i = 0; i < c->nt * nv; i++) {
@@ -553,11 +599,11 @@ static void ctx_free(chk_ctx *c)
     for (int k = 0; k < 3; k++)
         free(c->owned[k]);
     free(c->tsign);
-    free(c->tface);
-    free(c->fc);
+    chk_big_free(c->tface);
+    chk_big_free(c->fc);
     free(c->used);
     free(c->vstart);
-    free(c->vinc);
+    chk_big_free(c->vinc);
     chk_grid_free(&c->grid);
     if (c->flags != c->r->flags)
         free(c->flags);

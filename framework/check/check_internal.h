@@ -128,6 +128,11 @@ int chk_region_slot(chk_ctx *c, int32_t reg);
 void chk_circumcentre(int dim, int n, const double *const *p, double *off, double *L,
                       double *det);
 
+/* Blocks for the large per-simplex arrays (huge pages above 4 MB); free with
+ * chk_big_free. */
+void *chk_big_alloc(size_t n);
+void chk_big_free(void *p);
+
 /* Minimum, maximum and percentiles of v[0..n) (reordered in place). */
 void chk_stats(double *v, int64_t n, nof_check_stats *s);
 
