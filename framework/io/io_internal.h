@@ -37,6 +37,14 @@ int io_end_of_line(io_lines *L, nof_error *err); /* error when tokens are left *
 /* "FILE:LINE: ..." for the current line (returns code). */
 int io_fail(io_lines *L, nof_error *err, int code, const char *fmt, ...) NOF_PRINTF(4, 5);
 
+/* ---- two threads for the large inputs (io_parallel.c) ---- */
+/* Below this many vertices a second thread costs more than it saves. */
+#define IO_PARALLEL_MIN 50000
+/* fn(a) on a second thread and fn(b) on this one, both done on return; both on this one
+ * when the machine has one processor or no thread can be started.  Callers make the
+ * result independent of which way it ran. */
+void io_run_pair(void *(*fn)(void *), void *a, void *b);
+
 /* ---- atomic output ---- */
 typedef struct io_out {
     FILE *f;

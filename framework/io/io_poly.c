@@ -31,44 +31,52 @@ int io_oom(const char *path, nof_error *err)
     return nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
 }
 
-/* One vertex line "id x y [z] [attributes] [marker]" read straight from the buffer, for
- * the common case of plain numbers: 1 with the coordinates in x, L advanced past the line
- * (and past blank and comment lines before it) exactly as io_next_line would; 0 with L
- * untouched for anything else, which the general code then reads (and reports) as
- * before.  The buffer is not written, so a mapped file stays shared with the page cache. */
-static int node_line_fast(io_lines *L, long want_id, int dim, long nextra, double *x)
+/* Skips blank and comment lines as io_next_line does; *lines counts them. */
+static const char *skip_blank_lines(const char *p, int *lines)
 {
-    const char *p = L->buf + L->pos;
-    int lines = 1;
-    for (;;) { /* blank and comment lines, as io_next_line skips them */
-        while (*p == ' ' || *p == '\t' || *p == '\r')
-            p++;
-        if (*p == '#')
-            while (*p && *p != '\n')
-                p++;
-        if (*p != '\n')
-            break;
-        p++;
-        lines++;
+    for (;;) {
+        const char *q = p;
+        while (*q == ' ' || *q == '\t' || *q == '\r')
+            q++;
+        if (*q == '#')
+            while (*q && *q != '\n')
+                q++;
+        if (*q != '\n')
+            return p;
+        p = q + 1;
+        (*lines)++;
     }
+}
+
+/* One vertex line "id x y [z] [attributes] [marker]" of plain numbers at p, straight from
+ * the buffer: the position after its newline, with the coordinates in x; NULL for
+ * anything else, which the general code then reads (and reports) as before.  Separators,
+ * '\r' and a trailing comment are taken as io_next_line and io_real take them, and the
+ * values are io_strtod's, so the result is the general code's.  Nothing is written to
+ * the buffer (a mapped file stays shared with the page cache) or anywhere else, so
+ * threads can read lines in parallel. */
+static const char *vertex_line(const char *p, long want_id, int dim, long nextra, double *x)
+{
+    while (*p == ' ' || *p == '\t')
+        p++;
     long id = 0;
     int nd = 0;
     for (; *p >= '0' && *p <= '9' && nd < 10; p++, nd++)
         id = 10 * id + (*p - '0');
     if (nd == 0 || id != want_id)
-        return 0;
+        return NULL;
     for (long k = 0; k < dim + nextra; k++) {
         if (*p != ' ' && *p != '\t' && *p != ',' && *p != '\r')
-            return 0;
+            return NULL;
         while (*p == ' ' || *p == '\t' || *p == ',' || *p == '\r')
             p++;
         /* a token strtod would read past whitespace from ('\v', '\f') is not plain */
         if (!((*p >= '0' && *p <= '9') || *p == '-' || *p == '+' || *p == '.'))
-            return 0;
+            return NULL;
         char *end;
         double v = io_strtod(p, &end);
         if (end == p || !isfinite(v))
-            return 0;
+            return NULL;
         p = end;
         if (k < dim)
             x[k] = v;
@@ -79,11 +87,87 @@ static int node_line_fast(io_lines *L, long want_id, int dim, long nextra, doubl
         while (*p && *p != '\n')
             p++;
     if (*p == '\n')
-        p++;
-    else if (*p != '\0')
+        return p + 1;
+    return *p == '\0' ? p : NULL;
+}
+
+/* vertex_line at L's position after any blank lines; on success L is advanced exactly
+ * as io_next_line would have, else untouched. */
+static int node_line_fast(io_lines *L, long want_id, int dim, long nextra, double *x)
+{
+    int lines = 1;
+    const char *p = skip_blank_lines(L->buf + L->pos, &lines);
+    const char *q = vertex_line(p, want_id, dim, nextra, x);
+    if (!q)
         return 0;
-    L->pos = (size_t)(p - L->buf);
+    L->pos = (size_t)(q - L->buf);
     L->lineno += lines;
+    L->line = L->cur = NULL;
+    return 1;
+}
+
+static void set_input_point(nof_mesh *m, nof_idx i, const double *x)
+{
+    memcpy(m->xyz + (size_t)m->dim * i, x, sizeof *x * (size_t)m->dim);
+    m->layer[i] = NOF_LAYER_NONE;
+    m->parent[i] = NOF_NONE;
+    m->pflags[i] = NOF_PF_INPUT;
+}
+
+/* Vertices first .. first+count-1, one per line from p, no blank or comment line between
+ * (the layout every writer produces).  Both halves of a large section run at once. */
+typedef struct node_chunk {
+    const char *p;  /* in: first line; out: after the last one, NULL when not plain */
+    long first, count, base, nextra;
+    int lineno;     /* line of vertex `first` */
+    nof_mesh *m;    /* reserved for all vertices; np is set by the caller */
+    int *vline;
+} node_chunk;
+
+static void *read_node_chunk(void *arg)
+{
+    node_chunk *c = arg;
+    const char *p = c->p;
+    for (long i = c->first; i < c->first + c->count && p; i++) {
+        double x[3];
+        p = vertex_line(p, c->base + i, c->m->dim, c->nextra, x);
+        if (p) {
+            set_input_point(c->m, (nof_idx)i, x);
+            c->vline[i] = c->lineno + (int)(i - c->first);
+        }
+    }
+    c->p = p;
+    return NULL;
+}
+
+/* Vertices 1 .. n-1 (vertex 0 is current) in two threads, the file split at the line
+ * nearest its middle.  1 when every line was a plain vertex line, with m->np = n and L
+ * after the last one; 0 otherwise, with L untouched, for the line-by-line code (whose
+ * results are the same: vertex_line is its fast path). */
+static int read_nodes_parallel(io_lines *L, nof_mesh *m, long base, long n, long nextra, int *vline)
+{
+    const char *start = L->buf + L->pos, *end = L->buf + L->len;
+    if (n < IO_PARALLEL_MIN || end - start < 2)
+        return 0;
+    const char *mid = memchr(start + (end - start) / 2, '\n', (size_t)(end - start) / 2);
+    if (!mid)
+        return 0;
+    mid++;
+    long before = 0; /* lines before mid: vertices 1 .. before if the layout is plain */
+    for (const char *q = start; (q = memchr(q, '\n', (size_t)(mid - q))) != NULL; q++)
+        before++;
+    if (before >= n - 1)
+        return 0; /* the middle is past the vertices (a .poly with long sections after) */
+    node_chunk c[2] = {
+        {start, 1, before, base, nextra, L->lineno + 1, m, vline},
+        {mid, 1 + before, n - 1 - before, base, nextra, L->lineno + 1 + (int)before, m, vline},
+    };
+    io_run_pair(read_node_chunk, &c[0], &c[1]);
+    if (c[0].p != mid || !c[1].p)
+        return 0;
+    m->np = (nof_idx)n;
+    L->pos = (size_t)(c[1].p - L->buf);
+    L->lineno += (int)(n - 1);
     L->line = L->cur = NULL;
     return 1;
 }
@@ -121,6 +205,9 @@ static int read_nodes(io_lines *L, nof_mesh **mp, long *base, io_geom_lines *gl,
         return io_oom(L->path, err);
     for (long i = 0; i < n; i++) {
         double x[3];
+        if (i == 1 && m->np == 1 && m->np_cap >= n &&
+            read_nodes_parallel(L, m, *base, n, nattr + nmark, gl->vert))
+            break;
         if (i > 0 && node_line_fast(L, *base + i, (int)dim, nattr + nmark, x)) {
             if (nof_mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, NOF_PF_INPUT, NULL))
                 return io_oom(L->path, err);
@@ -392,6 +479,42 @@ static uint64_t point_hash(const double *x, int dim)
     return h ^ (h >> 33);
 }
 
+/* Open addressing over the vertices of one half, shared by both halves: a slot is claimed
+ * by compare-and-swap, so whichever half comes first, every pair of equal points meets in
+ * the table and `found` is set.  Which pair that is depends on the timing, so a found
+ * duplicate is then looked up again in file order. */
+typedef struct dup_half {
+    const nof_mesh *m;
+    nof_idx *slot;
+    size_t mask;
+    nof_idx lo, hi;
+    int found;
+} dup_half;
+
+static void *insert_half(void *arg)
+{
+    dup_half *d = arg;
+    const int dim = d->m->dim;
+    for (nof_idx i = d->lo; i < d->hi && !d->found; i++) {
+        const double *x = d->m->xyz + (size_t)dim * i;
+        for (size_t h = (size_t)point_hash(x, dim) & d->mask;; h = (h + 1) & d->mask) {
+            nof_idx j = NOF_NONE;
+            if (__atomic_compare_exchange_n(&d->slot[h], &j, i, 0, __ATOMIC_RELAXED,
+                                            __ATOMIC_RELAXED))
+                break; /* claimed an empty slot; else j is its vertex */
+            const double *y = d->m->xyz + (size_t)dim * j;
+            int same = 1;
+            for (int k = 0; k < dim; k++)
+                same &= x[k] == y[k];
+            if (same) {
+                d->found = 1;
+                break;
+            }
+        }
+    }
+    return NULL;
+}
+
 /* Exactly equal coordinates, in O(n) by open addressing; the first duplicate in file
  * order is reported, naming the earlier vertex it repeats. */
 int io_check_duplicates(const char *path, const nof_mesh *m, long base, const int *vline,
@@ -405,6 +528,16 @@ int io_check_duplicates(const char *path, const nof_mesh *m, long base, const in
         return io_oom(path, err);
     memset(slot, 0xff, cap * sizeof *slot); /* NOF_NONE */
     const int d = m->dim;
+    if (m->np >= IO_PARALLEL_MIN) {
+        dup_half half[2] = {{m, slot, cap - 1, 0, m->np / 2, 0},
+                            {m, slot, cap - 1, m->np / 2, m->np, 0}};
+        io_run_pair(insert_half, &half[0], &half[1]);
+        if (!half[0].found && !half[1].found) {
+            free(slot);
+            return 0;
+        }
+        memset(slot, 0xff, cap * sizeof *slot);
+    }
     int rc = 0;
     for (nof_idx i = 0; i < m->np && rc == 0; i++) {
         const double *x = m->xyz + (size_t)d * i;
