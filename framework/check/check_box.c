@@ -37,12 +37,6 @@ static int region_index(chk_ctx *c, int32_t reg)
     return lo < r->nregions && r->regions[lo].region == reg ? lo : -1;
 }
 
-static int cmp_i32(const void *a, const void *b)
-{
-    int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
-    return (x > y) - (x < y);
-}
-
 /* Each region's measure from the geometry: the exact sum over the segments / facets that
  * bound it, oriented by the side it lies on (only when the sides are known). */
 static int region_geometry_measures(chk_ctx *c)
@@ -85,16 +79,36 @@ static int build_regions(chk_ctx *c)
     nof_check_report *r = c->r;
     if (r->regions)
         return 0;
-    int32_t *ids = malloc(((size_t)c->nt + 1) * sizeof *ids);
-    if (!ids)
-        return NOMEM(c);
-    if (c->nt > 0)
-        memcpy(ids, c->treg, (size_t)c->nt * sizeof *ids);
-    qsort(ids, (size_t)c->nt, sizeof *ids, cmp_i32);
-    int n = 0;
-    for (int64_t t = 0; t < c->nt; t++)
-        if (t == 0 || ids[t] != ids[t - 1])
-            ids[n++] = ids[t];
+    /* the distinct ids, kept sorted as they are met (a mesh has a few regions; runs of
+     * one id are skipped at the cost of a comparison) */
+    int32_t *ids = NULL;
+    int n = 0, cap = 0;
+    for (int64_t t = 0; t < c->nt; t++) {
+        int32_t id = c->treg[t];
+        if (t > 0 && id == c->treg[t - 1])
+            continue;
+        int lo = 0, hi = n;
+        while (lo < hi) {
+            int mid = (lo + hi) / 2;
+            if (ids[mid] < id)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        if (lo < n && ids[lo] == id)
+            continue;
+        if (n == cap) {
+            int32_t *g = realloc(ids, (size_t)(cap = cap ? 2 * cap : 16) * sizeof *g);
+            if (!g) {
+                free(ids);
+                return NOMEM(c);
+            }
+            ids = g;
+        }
+        memmove(ids + lo + 1, ids + lo, (size_t)(n - lo) * sizeof *ids);
+        ids[lo] = id;
+        n++;
+    }
     r->regions = calloc((size_t)n + 1, sizeof *r->regions);
     if (!r->regions) {
         free(ids);
