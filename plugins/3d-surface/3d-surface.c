@@ -60,7 +60,8 @@ typedef struct facet {
     nof_idx *vert; /* its PLC vertices, ascending */
     nof_idx nvert;
     nof_idx prim0, nprim; /* its triangles in the primitive table */
-    nof_idx *lfs;  /* primitives sharing no vertex with the facet */
+    nof_idx *lfs;  /* primitives sharing no vertex with the facet, nearest first */
+    double *lfs_lb;/* their distances to the facet's bounding box (lower bounds) */
     nof_idx nlfs;
     int32_t sizing_side[2]; /* regions on the two sides, for the sizing only */
     double hglob;
@@ -193,10 +194,15 @@ static double prim_dist(const surf *s, const prim *p, const double *x)
     return dist_triangle(x, X(s, p->v[0]), X(s, p->v[1]), X(s, p->v[2]));
 }
 
-/* Distance to the nearest of the primitives list[0..n-1], or `bound` when none is nearer. */
-static double nearest(const surf *s, const nof_idx *list, nof_idx n, const double *x, double bound)
+/* Distance to the nearest of the primitives list[0..n-1], or `bound` when none is nearer.
+ * lb (optional) holds ascending lower bounds of their distances to the points of a box
+ * that x is `slack` away from. */
+static double nearest(const surf *s, const nof_idx *list, const double *lb, double slack,
+                      nof_idx n, const double *x, double bound)
 {
     for (nof_idx i = 0; i < n; i++) {
+        if (lb && lb[i] - slack >= bound)
+            break;
         const prim *p = s->pr + list[i];
         if (box_dist(x, p->lo, p->hi) >= bound)
             continue;
@@ -224,12 +230,13 @@ static double size_at(const surf *s, const nof_idx *list, nof_idx n, const doubl
                 best = hv;
         }
     }
-    double l = nearest(s, list, n, x, best / s->c);
+    double l = nearest(s, list, NULL, 0, n, x, best / s->c);
     return fmin(best, s->c * l);
 }
 
-/* Is the size at x (as size_at) below L?  Stops at the first term below it. */
-static int size_below(const surf *s, const nof_idx *list, nof_idx n, const double *x, double L)
+/* Is the size at x on facet F (as size_at with F's primitives) below L?  Stops at the
+ * first term below it. */
+static int size_below(const surf *s, const facet *F, const double *x, double L)
 {
     for (nof_idx j = 0; j < s->nf; j++) {
         const facet *G = s->f + j;
@@ -242,7 +249,8 @@ static int size_below(const surf *s, const nof_idx *list, nof_idx n, const doubl
                 return 1;
         }
     }
-    return nearest(s, list, n, x, L / s->c) < L / s->c;
+    return nearest(s, F->lfs, F->lfs_lb, box_dist(x, F->lo, F->hi), F->nlfs, x, L / s->c) <
+           L / s->c;
 }
 
 /* ---- tables ---- */
@@ -697,6 +705,53 @@ static void facet_hglob(surf *s)
     }
 }
 
+static double boxes_dist(const double *alo, const double *ahi, const double *blo,
+                         const double *bhi)
+{
+    double s = 0;
+    for (int k = 0; k < 3; k++) {
+        double d = blo[k] > ahi[k] ? blo[k] - ahi[k] : alo[k] > bhi[k] ? alo[k] - bhi[k] : 0;
+        s += d * d;
+    }
+    return sqrt(s);
+}
+
+typedef struct ranked {
+    double lb;
+    nof_idx prim;
+} ranked;
+
+static int cmp_ranked(const void *x, const void *y)
+{
+    const ranked *p = x, *q = y;
+    if (p->lb != q->lb)
+        return p->lb < q->lb ? -1 : 1;
+    return p->prim < q->prim ? -1 : p->prim > q->prim;
+}
+
+/* Orders F's feature-size primitives by the distance of their boxes to F's box, a lower
+ * bound of their distance to any point of F: nearest() stops at the first too far. */
+static int sort_by_box_distance(surf *s, facet *F)
+{
+    ranked *r = malloc((size_t)(F->nlfs ? F->nlfs : 1) * sizeof *r);
+    F->lfs_lb = malloc((size_t)(F->nlfs ? F->nlfs : 1) * sizeof *F->lfs_lb);
+    if (!r || !F->lfs_lb) {
+        free(r);
+        return NOF_ENOMEM;
+    }
+    for (nof_idx i = 0; i < F->nlfs; i++) {
+        const prim *p = s->pr + F->lfs[i];
+        r[i] = (ranked){boxes_dist(F->lo, F->hi, p->lo, p->hi), F->lfs[i]};
+    }
+    qsort(r, (size_t)F->nlfs, sizeof *r, cmp_ranked);
+    for (nof_idx i = 0; i < F->nlfs; i++) {
+        F->lfs[i] = r[i].prim;
+        F->lfs_lb[i] = r[i].lb;
+    }
+    free(r);
+    return 0;
+}
+
 /* ---- edge discretisation ---- */
 
 static int push_point(surf *s, const double *x, nof_idx *id)
@@ -1062,7 +1117,7 @@ static int facet_refine(facet_work *w)
             double g[3];
             for (int q = 0; q < 3; q++)
                 g[q] = (x3[0][q] + x3[1][q] + x3[2][q]) / 3;
-            int too_large = lfree > lcons && size_below(s, w->F->lfs, w->F->nlfs, g, lfree);
+            int too_large = lfree > lcons && size_below(s, w->F, g, lfree);
             /* circumcentre */
             double bx = p[1][0] - p[0][0], by = p[1][1] - p[0][1], cx = p[2][0] - p[0][0],
                    cy = p[2][1] - p[0][1], d = 2 * (bx * cy - by * cx);
@@ -1075,7 +1130,8 @@ static int facet_refine(facet_work *w)
                 /* the equatorial sphere must not reach a feature not incident to the facet */
                 double c3[3];
                 to3d(&w->fr, cc, c3);
-                sphere = nearest(s, w->F->lfs, w->F->nlfs, c3, R) < R;
+                sphere = nearest(s, w->F->lfs, w->F->lfs_lb, box_dist(c3, w->F->lo, w->F->hi),
+                                 w->F->nlfs, c3, R) < R;
             }
             if (!too_large && !poor && !sphere) {
                 memcpy(good + 3 * (size_t)t, v, sizeof v);
@@ -1184,7 +1240,7 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         memset(s.mark, 0, (size_t)s.np0);
         for (nof_idx q = 0; q < F->nvert; q++)
             s.mark[F->vert[q]] = 1;
-        if (untouched_prims(&s, &F->lfs, &F->nlfs))
+        if (untouched_prims(&s, &F->lfs, &F->nlfs) || sort_by_box_distance(&s, F))
             rc = h->fail(st, NOF_ENOMEM, "out of memory");
     }
     if (!rc)
@@ -1244,6 +1300,7 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         free(s.f[fi].tri);
         free(s.f[fi].vert);
         free(s.f[fi].lfs);
+        free(s.f[fi].lfs_lb);
     }
     free(s.f);
     free(s.pr);
