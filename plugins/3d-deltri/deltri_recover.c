@@ -428,7 +428,22 @@ static int flippable(const deltri *d, const edge_rec *e, size_t i, size_t j)
                          third_vertex(t1, e[i].a, e[i].b));
 }
 
-/* Lawson flips in the planar patches until every diagonal is Delaunay in its plane. */
+/* For four exactly coplanar, cocircular points (a tie: either diagonal is Delaunay) the
+ * tetrahedralisation's perturbation has chosen one; 1 when it chose the other diagonal cx,
+ * so the surface follows it instead of splitting a triangle that is only missing by the
+ * tie. */
+static int tie_flip_matches(deltri *d, nof_idx a, nof_idx b, nof_idx c, nof_idx x)
+{
+    nof_idx f0, f1;
+    if (d->h->dt3->find_face(d->dt, a, b, c, &f0) || f0 != NOF_NONE)
+        return 0;
+    if (d->h->dt3->find_face(d->dt, c, x, a, &f1) || f1 == NOF_NONE)
+        return 0;
+    return d->h->dt3->find_face(d->dt, x, b, c, &f1) == 0 && f1 != NOF_NONE;
+}
+
+/* Lawson flips in the planar patches until every diagonal is Delaunay in its plane (ties
+ * follow the tetrahedralisation). */
 static int flip_surface(deltri *d)
 {
     for (int flipped = 1; flipped;) {
@@ -445,7 +460,9 @@ static int flip_surface(deltri *d)
             size_t j = i + 1;
             while (j < ne && e[j].a == e[i].a && e[j].b == e[i].b)
                 j++;
-            if (flippable(d, e, i, j) && !touched[e[i].tri] && !touched[e[i + 1].tri]) {
+            int flat = 0;
+            if ((dirty(d, e[i].a) || dirty(d, e[i].b)) && !touched[e[i].tri] &&
+                (flat = flippable(d, e, i, j)) && !touched[e[i + 1].tri]) {
                 nof_idx *t0 = d->s.tri + 3 * e[i].tri, *t1 = d->s.tri + 3 * e[i + 1].tri;
                 /* t0 = (a, b, c) with the shared edge running a -> b in it */
                 int k = 0;
@@ -454,8 +471,10 @@ static int flip_surface(deltri *d)
                     k++;
                 nof_idx a = t0[k], b = t0[(k + 1) % 3], c = t0[(k + 2) % 3];
                 nof_idx x = third_vertex(t1, a, b);
-                if (d->h->pred->in_equatorial(P(d, a), P(d, b), P(d, c), P(d, x)) > 0 &&
-                    opposite_in_plane(d, a, b, c, x) && opposite_in_plane(d, c, x, a, b)) {
+                double in = d->h->pred->in_equatorial(P(d, a), P(d, b), P(d, c), P(d, x));
+                if (in == 0 && flat == 2)
+                    in = tie_flip_matches(d, a, b, c, x);
+                if (in > 0 && opposite_in_plane(d, a, b, c, x) && opposite_in_plane(d, c, x, a, b)) {
                     t0[0] = c, t0[1] = a, t0[2] = x;
                     t1[0] = x, t1[1] = b, t1[2] = c;
                     if (!d->all_dirty)
