@@ -1,8 +1,8 @@
 #!/bin/sh
 # Benchmark of the complete 2D flow (pipelines/2d-noffset.json, issue 6).
 #  1. every public 2D geometry with its suggested sizes: end-to-end wall time (median of
-#     RUNS runs), the time of 2d-bmcdt and 2d-refine, points, triangles, peak memory and
-#     bytes per triangle;
+#     RUNS runs), the time of 2d-noffset, 2d-bmcdt, 2d-refine and the exact check, points,
+#     triangles, peak memory and bytes per triangle;
 #  2. efficiency on trench-igbt: points of the anisotropic flow against an isotropic BMCDT
 #     with the same resolution normal to the channel interface (its boundary grid there as
 #     fine as the first layer): pipelines/2d-isotropic.json as shipped (Gabriel edges
@@ -24,7 +24,7 @@ geo=${NOF_GEOMETRY_DIR:-$(cd "$top/.." && pwd)/shared/geometry}
 dir=$top/$BUILD/bench/2d-noffset
 mkdir -p "$dir"
 
-# one run: prints "wall_ms bmcdt_ms refine_ms points triangles peak_kb"
+# one run: prints "wall_ms bmcdt_ms refine_ms points triangles peak_kb noffset_ms check_ms"
 run_once() { # pipeline geometry
     /usr/bin/time -f "%M" -o "$dir/time.txt" "$noffset" run "$1" -i "$2" -o none \
         --report "$dir/report.json" -q >"$dir/run.log" 2>&1 || { echo "failed: $(tail -n 1 "$dir/run.log")"; return 1; }
@@ -34,7 +34,8 @@ r = json.load(open(sys.argv[1]))
 st = {s["plugin"]: s for s in r["stages"]}
 ms = lambda p: 1e3 * st[p]["wall_s"] if p in st else 0
 print(f"{1e3 * r['total_s']:.2f} {ms('2d-bmcdt'):.2f} {ms('2d-refine'):.2f} "
-      f"{r['mesh']['points']} {r['mesh']['elements']} {sys.argv[2]}")
+      f"{r['mesh']['points']} {r['mesh']['elements']} {sys.argv[2]} "
+      f"{ms('2d-noffset'):.2f} {1e3 * r['check'].get('wall_s', 0):.2f}")
 EOF
 }
 
@@ -50,14 +51,14 @@ run_median() {
 }
 
 echo "1. suggested sizes (median of $RUNS runs)"
-printf "%-16s %10s %10s %10s %9s %10s %9s %8s\n" geometry total_ms bmcdt_ms refine_ms points triangles peak_MB B/tri
+printf "%-16s %10s %10s %10s %10s %10s %9s %10s %9s %8s\n" geometry total_ms noffset_ms bmcdt_ms refine_ms check_ms points triangles peak_MB B/tri
 for poly in "$geo"/*.poly; do
     name=$(basename "$poly" .poly)
     grep -q '"dimension": 2' "$geo/$name.json" 2>/dev/null || continue
     set -- $(run_median "$top/pipelines/2d-noffset.json" "$poly") || { echo "$name: $*"; continue; }
     [ "$1" = failed: ] && { echo "$name: $*"; continue; }
-    printf "%-16s %10s %10s %10s %9s %10s %9.1f %8.0f\n" "$name" "$1" "$2" "$3" "$4" "$5" \
-        "$(echo "$6 / 1024" | bc -l)" "$(echo "$6 * 1024 / $5" | bc -l)"
+    printf "%-16s %10s %10s %10s %10s %10s %9s %10s %9.1f %8.0f\n" "$name" "$1" "$7" "$2" "$3" \
+        "$8" "$4" "$5" "$(echo "$6 / 1024" | bc -l)" "$(echo "$6 * 1024 / $5" | bc -l)"
 done
 
 echo
@@ -91,7 +92,7 @@ echo "isotropic, the same + 2d-bmcdt + 2d-refine:          $isor points ($(echo 
 
 echo
 echo "3. scaling on trench-igbt (sizes / s)"
-printf "%6s %10s %10s %10s %10s %10s %9s %8s %12s\n" s total_ms bmcdt_ms refine_ms points triangles peak_MB B/tri "us/(n lg n)"
+printf "%6s %10s %10s %10s %10s %10s %10s %10s %9s %8s %12s\n" s total_ms noffset_ms bmcdt_ms refine_ms check_ms points triangles peak_MB B/tri "us/(n lg n)"
 for s in $SCALES; do
     /usr/bin/python3 - "$geo/trench-igbt.json" "$top/pipelines/2d-noffset.json" "$s" "$dir/scaled.json" <<'EOF'
 import json, sys
@@ -106,7 +107,7 @@ json.dump(p, open(sys.argv[4], "w"), indent=1)
 EOF
     set -- $(run_once "$dir/scaled.json" "$geo/trench-igbt.poly") || { echo "s=$s: $*"; continue; }
     [ "$1" = failed: ] && { echo "s=$s: $*"; continue; }
-    printf "%6s %10s %10s %10s %10s %10s %9.1f %8.0f %12.4f\n" "$s" "$1" "$2" "$3" "$4" "$5" \
-        "$(echo "$6 / 1024" | bc -l)" "$(echo "$6 * 1024 / $5" | bc -l)" \
+    printf "%6s %10s %10s %10s %10s %10s %10s %10s %9.1f %8.0f %12.4f\n" "$s" "$1" "$7" "$2" "$3" \
+        "$8" "$4" "$5" "$(echo "$6 / 1024" | bc -l)" "$(echo "$6 * 1024 / $5" | bc -l)" \
         "$(echo "1000 * $1 / ($4 * l($4) / l(2))" | bc -l)"
 done
