@@ -9,6 +9,7 @@
  * order is a pure function of the input, so the triangulation is deterministic.
  */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -24,23 +25,43 @@ typedef struct sort_item {
     nof_idx idx;
 } sort_item;
 
-/* Position of cell (x, y) along the Hilbert curve (branch-free: the bits are random for
- * random input, so branches would mispredict half the time). */
-static uint64_t hilbert_index(uint32_t x, uint32_t y)
+/* Position of cell (x, y) along the Hilbert curve, four levels per step.  Going down the
+ * levels the curve's orientation is a transposition and/or a reflection of both axes (they
+ * commute), a state of two bits; hilbert_step[state][4 bits of x][4 bits of y] holds the
+ * next eight bits of the index and the state after those four levels. */
+#define HILBERT_STEP 4
+_Static_assert(HILBERT_BITS % HILBERT_STEP == 0, "whole steps");
+typedef struct hilbert_table {
+    uint16_t step[4][1u << (2 * HILBERT_STEP)]; /* digits << 2 | next state */
+} hilbert_table;
+
+static void hilbert_table_init(hilbert_table *t)
 {
-    const uint32_t mask = (1u << HILBERT_BITS) - 1;
+    for (uint32_t state = 0; state < 4; state++)
+        for (uint32_t xy = 0; xy < (1u << (2 * HILBERT_STEP)); xy++) {
+            uint32_t x = xy >> HILBERT_STEP, y = xy & ((1u << HILBERT_STEP) - 1);
+            uint32_t transpose = state & 1u, reflect = state >> 1, digits = 0;
+            for (int level = HILBERT_STEP - 1; level >= 0; level--) {
+                uint32_t bx = (x >> level) & 1u, by = (y >> level) & 1u;
+                uint32_t rx = (transpose ? by : bx) ^ reflect, ry = (transpose ? bx : by) ^ reflect;
+                digits = (digits << 2) | ((3u * rx) ^ ry);
+                /* reflect when rx && !ry, transpose when !ry */
+                reflect ^= rx & (ry ^ 1u);
+                transpose ^= ry ^ 1u;
+            }
+            t->step[state][xy] = (uint16_t)(digits << 2 | reflect << 1 | transpose);
+        }
+}
+
+static uint64_t hilbert_index(const hilbert_table *t, uint32_t x, uint32_t y)
+{
+    const uint32_t m = (1u << HILBERT_STEP) - 1;
     uint64_t d = 0;
-    for (int level = HILBERT_BITS - 1; level >= 0; level--) {
-        uint32_t rx = (x >> level) & 1u, ry = (y >> level) & 1u;
-        d = (d << 2) | ((3u * rx) ^ ry);
-        /* rotate the lower bits so the curve stays continuous: reflect when rx && !ry,
-         * transpose when !ry */
-        uint32_t reflect = 0u - (rx & (ry ^ 1u)), transpose = 0u - (ry ^ 1u);
-        x ^= reflect & mask;
-        y ^= reflect & mask;
-        uint32_t t = (x ^ y) & transpose;
-        x ^= t;
-        y ^= t;
+    uint32_t state = 0;
+    for (int level = HILBERT_BITS - HILBERT_STEP; level >= 0; level -= HILBERT_STEP) {
+        uint32_t e = t->step[state][((x >> level) & m) << HILBERT_STEP | ((y >> level) & m)];
+        d = (d << (2 * HILBERT_STEP)) | (e >> 2);
+        state = e & 3u;
     }
     return d;
 }
@@ -73,42 +94,123 @@ static uint32_t quantize(double x, double lo, double scale)
 }
 
 /* LSD radix sort of the 64-bit keys, 8 bits per pass; stable, so equal keys keep the
- * input order.  Passes where every key has the same digit are skipped. */
-static int radix_sort(sort_item *a, size_t n)
+ * input order.  Passes where every key has the same digit are skipped.  With two threads
+ * each counts and moves one half of the items; the first half's items of a digit go
+ * before the second's, so the result is the serial sort's. */
+#define RADIX_PASSES 8
+
+typedef struct radix_job {
+    sort_item *a, *b; /* items, scratch */
+    size_t n;
+    int nparts;
+    size_t count[2][256]; /* per part, of the current pass */
+    pthread_barrier_t *barrier;
+} radix_job;
+
+typedef struct radix_part {
+    radix_job *job;
+    int part;
+} radix_part;
+
+static void *radix_sort_part(void *arg)
 {
-    sort_item *b = nof_xrealloc_array(NULL, n, sizeof *b);
-    if (!b)
-        return NOF_ENOMEM;
-    dt2_advise_huge(b, n * sizeof *b);
-    sort_item *src = a, *dst = b;
-    for (int shift = 0; shift < 64; shift += 8) {
-        size_t count[256] = {0};
-        for (size_t i = 0; i < n; i++)
+    radix_part *rp = arg;
+    radix_job *j = rp->job;
+    const int p = rp->part;
+    const size_t lo = j->n * (size_t)p / (size_t)j->nparts, hi = j->n * (size_t)(p + 1) / (size_t)j->nparts;
+    sort_item *src = j->a, *dst = j->b;
+    for (int shift = 0; shift < 8 * RADIX_PASSES; shift += 8) {
+        size_t *count = j->count[p];
+        memset(count, 0, sizeof j->count[p]);
+        for (size_t i = lo; i < hi; i++)
             count[(src[i].key >> shift) & 0xffu]++;
-        if (count[(src[0].key >> shift) & 0xffu] == n)
-            continue;
-        size_t pos = 0;
+        if (j->nparts > 1)
+            pthread_barrier_wait(j->barrier);
+        unsigned d0 = (unsigned)((src[0].key >> shift) & 0xffu);
+        size_t same = 0;
+        for (int q = 0; q < j->nparts; q++)
+            same += j->count[q][d0];
+        size_t pos[256], at = 0;
         for (int d = 0; d < 256; d++) {
-            size_t c = count[d];
-            count[d] = pos;
-            pos += c;
+            for (int q = 0; q < j->nparts; q++) {
+                if (q == p)
+                    pos[d] = at;
+                at += j->count[q][d];
+            }
         }
-        for (size_t i = 0; i < n; i++)
-            dst[count[(src[i].key >> shift) & 0xffu]++] = src[i];
+        if (j->nparts > 1)
+            pthread_barrier_wait(j->barrier); /* every part has read every count */
+        if (same == j->n)
+            continue;
+        for (size_t i = lo; i < hi; i++)
+            dst[pos[(src[i].key >> shift) & 0xffu]++] = src[i];
+        if (j->nparts > 1)
+            pthread_barrier_wait(j->barrier);
         sort_item *t = src;
         src = dst;
         dst = t;
     }
-    if (src != a)
-        memcpy(a, src, n * sizeof *a);
+    if (p == 0 && src != j->a)
+        memcpy(j->a, src, j->n * sizeof *j->a);
+    return NULL;
+}
+
+static int radix_sort(sort_item *a, size_t n)
+{
+    if (n == 0)
+        return 0;
+    sort_item *b = nof_xrealloc_array(NULL, n, sizeof *b);
+    if (!b)
+        return NOF_ENOMEM;
+    dt2_advise_huge(b, n * sizeof *b);
+    pthread_barrier_t barrier;
+    radix_job job = {a, b, n, 1, {{0}}, &barrier};
+    radix_part part[2] = {{&job, 0}, {&job, 1}};
+    pthread_t t;
+    if (n >= DT2_PARALLEL_MIN && dt2_two_threads() && pthread_barrier_init(&barrier, NULL, 2) == 0) {
+        job.nparts = 2;
+        if (pthread_create(&t, NULL, radix_sort_part, &part[1]) == 0) {
+            radix_sort_part(&part[0]);
+            pthread_join(t, NULL);
+        } else {
+            job.nparts = 1;
+        }
+        pthread_barrier_destroy(&barrier);
+        if (job.nparts == 2) {
+            free(b);
+            return 0;
+        }
+    }
+    radix_sort_part(&part[0]);
     free(b);
     return 0;
 }
 
-/* The insertion order of vertices first .. first+n-1. */
-static int brio_order(const nof_dt2 *dt, nof_idx first, nof_idx n, nof_idx *order)
+/* Sort keys of items lo .. hi-1 (one half of brio_order's loop). */
+typedef struct key_job {
+    const double *xy;
+    double lo[2], scale[2];
+    const hilbert_table *ht;
+    sort_item *items;
+    nof_idx first, from, to;
+} key_job;
+
+static void *make_keys(void *arg)
 {
-    const double *xy = dt->xy + 2 * (size_t)first;
+    const key_job *k = arg;
+    for (nof_idx i = k->from; i < k->to; i++) {
+        uint32_t qx = quantize(k->xy[2 * (size_t)i], k->lo[0], k->scale[0]);
+        uint32_t qy = quantize(k->xy[2 * (size_t)i + 1], k->lo[1], k->scale[1]);
+        k->items[i].key = ((uint64_t)brio_round((uint32_t)i) << (2 * HILBERT_BITS)) |
+                          hilbert_index(k->ht, qx, qy);
+        k->items[i].idx = k->first + i;
+    }
+    return NULL;
+}
+
+/* The insertion order of the n points xy, to be vertices first .. first+n-1. */
+static int brio_order(const double *xy, nof_idx first, nof_idx n, nof_idx *order)
+{
     double lo[2] = {xy[0], xy[1]}, hi[2] = {xy[0], xy[1]};
     for (nof_idx i = 1; i < n; i++)
         for (int k = 0; k < 2; k++) {
@@ -125,11 +227,15 @@ static int brio_order(const nof_dt2 *dt, nof_idx first, nof_idx n, nof_idx *orde
     if (!items)
         return NOF_ENOMEM;
     dt2_advise_huge(items, (size_t)n * sizeof *items);
-    for (nof_idx i = 0; i < n; i++) {
-        uint32_t qx = quantize(xy[2 * (size_t)i], lo[0], scale[0]);
-        uint32_t qy = quantize(xy[2 * (size_t)i + 1], lo[1], scale[1]);
-        items[i].key = ((uint64_t)brio_round((uint32_t)i) << (2 * HILBERT_BITS)) | hilbert_index(qx, qy);
-        items[i].idx = first + i;
+    hilbert_table ht;
+    hilbert_table_init(&ht);
+    key_job half[2] = {{xy, {lo[0], lo[1]}, {scale[0], scale[1]}, &ht, items, first, 0, n / 2},
+                       {xy, {lo[0], lo[1]}, {scale[0], scale[1]}, &ht, items, first, n / 2, n}};
+    if (n >= DT2_PARALLEL_MIN)
+        dt2_run_pair(make_keys, &half[0], &half[1]);
+    else {
+        half[0].to = n;
+        make_keys(&half[0]);
     }
     int rc = radix_sort(items, (size_t)n);
     if (rc == 0)
@@ -225,6 +331,23 @@ static void take_over_vertex(nof_dt2 *dt, nof_idx w, nof_idx v)
     dt->last = t0;
 }
 
+/* tv[from .. to-1]: build ids (insertion order) back to the caller's */
+typedef struct renumber_job {
+    nof_idx *tv;
+    const nof_idx *order;
+    nof_idx first;
+    size_t from, to;
+} renumber_job;
+
+static void *renumber(void *arg)
+{
+    const renumber_job *r = arg;
+    for (size_t k = r->from; k < r->to; k++)
+        if (r->tv[k] >= r->first)
+            r->tv[k] = r->order[r->tv[k] - r->first];
+    return NULL;
+}
+
 int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_of)
 {
     if (n < 0 || n > INT32_MAX / 3 - dt->nv)
@@ -242,7 +365,6 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
     int rc = dt2_reserve_vertices(dt, first + n);
     if (rc)
         return rc;
-    memcpy(dt->xy + 2 * (size_t)first, xy, 2 * sizeof(double) * (size_t)n);
     for (nof_idx i = 0; i < n; i++)
         dt->vtri[first + i] = NOF_NONE;
     nof_idx *order = nof_xrealloc_array(NULL, (size_t)n, sizeof *order);
@@ -253,7 +375,7 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
     }
     dt2_advise_huge(order, (size_t)n * sizeof *order);
     dt2_advise_huge(inverse_vtri, (size_t)n * sizeof *order);
-    rc = brio_order(dt, first, n, order);
+    rc = brio_order(xy, first, n, order);
     if (rc) {
         free(order);
         free(inverse_vtri);
@@ -304,9 +426,14 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
         hint = dt->last;
     }
     /* back to the caller's numbering (also after a failure: the structure stays valid) */
-    for (size_t k = 0; k < 3 * (size_t)dt->nt; k++)
-        if (dt->tv[k] >= first)
-            dt->tv[k] = order[dt->tv[k] - first];
+    size_t ntv = 3 * (size_t)dt->nt;
+    renumber_job rn[2] = {{dt->tv, order, first, 0, ntv / 2}, {dt->tv, order, first, ntv / 2, ntv}};
+    if (n >= DT2_PARALLEL_MIN)
+        dt2_run_pair(renumber, &rn[0], &rn[1]);
+    else {
+        rn[0].to = ntv;
+        renumber(&rn[0]);
+    }
     for (nof_idx r = 0; r < n; r++)
         inverse_vtri[order[r] - first] = dt->vtri[first + r];
     memcpy(dt->vtri + first, inverse_vtri, sizeof *inverse_vtri * (size_t)n);

@@ -164,10 +164,19 @@ typedef struct kept_set {
 
 static inline int kept(const kept_set *k, nof_idx u) { return (int)((k->bits[u >> 6] >> (u & 63)) & 1u); }
 
+/* bit count without a library call (the build targets x86-64 without POPCNT) */
+static inline int popcount64(uint64_t x)
+{
+    x -= (x >> 1) & UINT64_C(0x5555555555555555);
+    x = (x & UINT64_C(0x3333333333333333)) + ((x >> 2) & UINT64_C(0x3333333333333333));
+    x = (x + (x >> 4)) & UINT64_C(0x0f0f0f0f0f0f0f0f);
+    return (int)((x * UINT64_C(0x0101010101010101)) >> 56);
+}
+
 static inline nof_idx kept_index(const kept_set *k, nof_idx u)
 {
     uint64_t below = k->bits[u >> 6] & ((UINT64_C(1) << (u & 63)) - 1);
-    return k->before[u >> 6] + (nof_idx)__builtin_popcountll(below);
+    return k->before[u >> 6] + (nof_idx)popcount64(below);
 }
 
 static int exported(const nof_dt2 *dt, nof_idx t)
@@ -250,6 +259,40 @@ static int export_boundary(const nof_dt2 *dt, nof_mesh *m)
     return rc ? dt2_fail(dt, rc, "export_mesh: out of memory") : 0;
 }
 
+/* Elements of the kept triangle slots from .. to-1 (one half of the export). */
+typedef struct export_job {
+    const nof_dt2 *dt;
+    nof_mesh *m;
+    const kept_set *ks;
+    nof_idx from, to;
+} export_job;
+
+static void *export_elements(void *arg)
+{
+    const export_job *j = arg;
+    const nof_dt2 *dt = j->dt;
+    nof_mesh *m = j->m;
+    const kept_set *ks = j->ks;
+    nof_idx e = j->from < j->to ? kept_index(ks, j->from) : 0;
+    for (nof_idx t = j->from; t < j->to; t++) {
+        if (!kept(ks, t))
+            continue;
+        uint32_t lock = 0;
+        for (int f = 0; f < 3; f++) {
+            nof_idx h = 3 * t + f;
+            m->elem[3 * e + f] = dt->tv[h];
+            nof_idx n = dt->tn[h], u = n / 3;
+            m->adj[3 * e + f] = kept(ks, u) ? 3 * kept_index(ks, u) + n % 3 : NOF_NONE;
+            if (dt->hf[h] & HF_LOCKED)
+                lock |= 1u << f;
+        }
+        m->eregion[e] = dt2_tri_label(dt, t);
+        m->elock[e] = lock;
+        e++;
+    }
+    return NULL;
+}
+
 int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
 {
     if (m->dim != 2)
@@ -289,7 +332,7 @@ int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
         for (nof_idx t = (nof_idx)(64 * w); t < dt->nt && t < (nof_idx)(64 * w + 64); t++)
             if (exported(dt, t))
                 ks.bits[w] |= UINT64_C(1) << (t & 63);
-        ne += (nof_idx)__builtin_popcountll(ks.bits[w]);
+        ne += (nof_idx)popcount64(ks.bits[w]);
     }
     nof_mesh_clear_elements(m);
     if (nof_mesh_reserve(m, m->np, m->nb, ne, m->ncell, m->ncellv)) {
@@ -302,22 +345,14 @@ int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
     dt2_advise_huge(m->adj, 3 * sizeof *m->adj * (size_t)ne);
     dt2_advise_huge(m->eregion, sizeof *m->eregion * (size_t)ne);
     dt2_advise_huge(m->elock, sizeof *m->elock * (size_t)ne);
-    nof_idx e = 0;
-    for (nof_idx t = 0; t < dt->nt; t++) {
-        if (!kept(&ks, t))
-            continue;
-        uint32_t lock = 0;
-        for (int f = 0; f < 3; f++) {
-            nof_idx h = 3 * t + f;
-            m->elem[3 * e + f] = dt->tv[h];
-            nof_idx n = dt->tn[h], u = n / 3;
-            m->adj[3 * e + f] = kept(&ks, u) ? 3 * kept_index(&ks, u) + n % 3 : NOF_NONE;
-            if (dt->hf[h] & HF_LOCKED)
-                lock |= 1u << f;
-        }
-        m->eregion[e] = dt2_tri_label(dt, t);
-        m->elock[e] = lock;
-        e++;
+    /* halves split at a word of the kept set, so each knows its first element */
+    nof_idx mid = (nof_idx)(64 * (nw / 2));
+    export_job half[2] = {{dt, m, &ks, 0, mid}, {dt, m, &ks, mid, dt->nt}};
+    if (dt->nt >= DT2_PARALLEL_MIN)
+        dt2_run_pair(export_elements, &half[0], &half[1]);
+    else {
+        half[0].to = dt->nt;
+        export_elements(&half[0]);
     }
     free(ks.bits);
     free(ks.before);
