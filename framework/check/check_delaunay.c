@@ -54,7 +54,9 @@ static int visit(void *ctx, nof_idx q)
     for (int k = 0; k < c->dim; k++)
         dist += (Q[k] - s->centre[k]) * (Q[k] - s->centre[k]);
     double depth = s->r > 0 ? (s->r - sqrt(dist)) / s->r : 0.0;
-    if (s->hits == 1 || depth > s->worst.depth) {
+    /* the deepest point, the smallest index among equals: independent of the visit order */
+    if (s->hits == 1 || depth > s->worst.depth ||
+        (depth == s->worst.depth && q < s->worst.point)) {
         s->worst.point = q;
         s->worst.depth = depth;
     }

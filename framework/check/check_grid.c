@@ -1,10 +1,19 @@
 /* Uniform grid over the mesh points for ball queries (candidate gathering only: the
  * caller passes a conservative radius and decides with the exact predicates). */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check/check_internal.h"
+
+static int cmp_x(const void *a, const void *b)
+{
+    const x_rec *p = a, *q = b;
+    if (p->x != q->x)
+        return p->x < q->x ? -1 : 1;
+    return (p->i > q->i) - (p->i < q->i);
+}
 
 int chk_grid_build(chk_grid *g, int dim, const double *xyz, nof_idx np, const uint8_t *use)
 {
@@ -92,6 +101,21 @@ int chk_grid_build(chk_grid *g, int dim, const double *xyz, nof_idx np, const ui
             g->pts[fill[cellof[i]]++] = i;
     free(fill);
     free(cellof);
+    /* each cell's points by x, so that a query scans only the x range of its ball: the
+     * cells of a graded mesh hold hundreds of layer points near an interface */
+    g->x = malloc(((size_t)count + 1) * sizeof *g->x);
+    if (!g->x) {
+        chk_grid_free(g);
+        return NOF_ENOMEM;
+    }
+    for (int64_t j = 0; j < count; j++)
+        g->x[j] = (x_rec){xyz[(size_t)dim * g->pts[j]], g->pts[j]};
+    for (int64_t c = 0; c < total; c++)
+        if (g->start[c + 1] - g->start[c] > 1)
+            qsort(g->x + g->start[c], (size_t)(g->start[c + 1] - g->start[c]), sizeof *g->x,
+                  cmp_x);
+    for (int64_t j = 0; j < count; j++)
+        g->pts[j] = g->x[j].i;
     return 0;
 }
 
@@ -99,8 +123,10 @@ void chk_grid_free(chk_grid *g)
 {
     free(g->start);
     free(g->pts);
+    free(g->x);
     g->start = NULL;
     g->pts = NULL;
+    g->x = NULL;
 }
 
 static int64_t clamp_index(const chk_grid *g, int k, double x)
@@ -122,11 +148,22 @@ int chk_grid_ball(const chk_grid *g, const double *c, double radius, chk_visit_f
         hi[k] = clamp_index(g, k, c[k] + radius);
     }
     double r2 = radius * radius;
+    /* the x range, wide enough for the rounding of c +- radius and of d2 */
+    double xr = radius * (1.0 + 1e-9) + 4.0 * DBL_EPSILON * fabs(c[0]);
     for (int64_t z = lo[2]; z <= hi[2]; z++)
         for (int64_t y = lo[1]; y <= hi[1]; y++) {
             int64_t row = (z * g->n[1] + y) * g->n[0];
-            for (int64_t cc = row + lo[0]; cc <= row + hi[0]; cc++)
-                for (int64_t j = g->start[cc]; j < g->start[cc + 1]; j++) {
+            for (int64_t cc = row + lo[0]; cc <= row + hi[0]; cc++) {
+                /* the cell's points with x >= c - radius (sorted by x), up to c + radius */
+                int64_t j = g->start[cc], end = g->start[cc + 1], top = end;
+                while (j < top) {
+                    int64_t mid = j + (top - j) / 2;
+                    if (g->x[mid].x < c[0] - xr)
+                        j = mid + 1;
+                    else
+                        top = mid;
+                }
+                for (; j < end && g->x[j].x <= c[0] + xr; j++) {
                     nof_idx i = g->pts[j];
                     const double *p = g->xyz + (size_t)g->dim * i;
                     double d2 = 0.0;
@@ -138,6 +175,7 @@ int chk_grid_ball(const chk_grid *g, const double *c, double radius, chk_visit_f
                             return rc;
                     }
                 }
+            }
         }
     return 0;
 }

@@ -32,13 +32,19 @@ void chk_acc_add_triple3(chk_acc *a, const double *p, const double *q, const dou
                          int sign);
 
 /* ---- uniform grid of points for ball queries (check_grid.c) -------------------------- */
+typedef struct x_rec {
+    double x;
+    nof_idx i;
+} x_rec;
+
 typedef struct chk_grid {
     int dim;
     const double *xyz;
     double lo[3], cell; /* cell edge length */
     int64_t n[3];       /* cells per axis */
     int64_t *start;     /* CSR over cells: points of cell c are pts[start[c]..start[c+1]) */
-    nof_idx *pts;
+    nof_idx *pts;       /* each cell's by x */
+    x_rec *x;           /* the same with their x, for the range search */
 } chk_grid;
 
 /* Grid over the points with use[i] != 0 (use NULL: all). */
@@ -46,7 +52,7 @@ int chk_grid_build(chk_grid *g, int dim, const double *xyz, nof_idx np, const ui
 void chk_grid_free(chk_grid *g);
 /* Calls visit(ctx, i) for every grid point i with |x_i - c| <= radius in floating point
  * (the caller makes radius conservative); stops early and returns the first nonzero
- * value of visit. */
+ * value of visit.  The order of the visits is unspecified. */
 typedef int (*chk_visit_fn)(void *ctx, nof_idx i);
 int chk_grid_ball(const chk_grid *g, const double *c, double radius, chk_visit_fn visit,
                   void *ctx);
