@@ -1,12 +1,13 @@
 /* Unit tests of 3d-surface on constructed PLCs (facets handed over as triangles with a
  * bfacet id, as the .poly reader does): a cube, an L-shaped prism whose facets have
- * collinear vertices, a ramp with a sloped facet, a thin slab on a box (interface, 0.01
- * thick).  Checked: the surface is closed and conforming (every edge has one or two
- * triangles per facet and no edge borders only one facet), facet areas are kept, axis-
- * aligned facets stay exactly planar and sloped ones planar to rounding, the input
- * vertices are kept, no edge is longer than hglob, on the thin slab the equatorial spheres
- * hold no point of the opposite face, the result does not depend on the orientation of
- * the input triangles, and bad input is refused with a message. */
+ * collinear vertices, a ramp with a sloped facet, a block with a tunnel (facets with a
+ * hole), a thin slab on a box (interface, 0.01 thick).  Checked: the surface is closed
+ * and conforming (every edge has one or two triangles per facet and no edge borders only
+ * one facet), facet areas are kept, axis-aligned facets stay exactly planar and sloped
+ * ones planar to rounding, the input vertices are kept, no edge is longer than hglob, on
+ * the thin slab the equatorial spheres hold no point of the opposite face, the result
+ * does not depend on the orientation of the input triangles, and bad input is refused
+ * with a message. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -143,6 +144,37 @@ static nof_mesh *ramp(void)
     for (int s = 0; s < 4; s++)
         add_quad(m, b[s], b[(s + 1) % 4], t[(s + 1) % 4], t[s], 3, 0);
     double s[3] = {0.5, 0.5, 0.2};
+    assert_int_equal(nof_mesh_add_seed(m, s, 1), 0);
+    return m;
+}
+
+/* Block [0,3]^2 x [0,1] with a square tunnel [1,2]^2 along z: the top and bottom facets
+ * are annuli (a facet with a hole), triangulated as 8 triangles each. */
+static nof_mesh *tunnel_block(void)
+{
+    static const double sq[2][4][2] = {{{0, 0}, {3, 0}, {3, 3}, {0, 3}},
+                                       {{1, 1}, {2, 1}, {2, 2}, {1, 2}}};
+    nof_mesh *m = nof_mesh_new(3);
+    next_facet = 0;
+    nof_idx v[2][2][4]; /* [z][outer/inner][corner] */
+    for (int z = 0; z < 2; z++)
+        for (int r = 0; r < 2; r++)
+            for (int i = 0; i < 4; i++)
+                v[z][r][i] = add_point(m, sq[r][i][0], sq[r][i][1], z);
+    for (int z = 0; z < 2; z++) {
+        nof_idx tri[24];
+        for (int i = 0; i < 4; i++) {
+            nof_idx o0 = v[z][0][i], o1 = v[z][0][(i + 1) % 4], i0 = v[z][1][i],
+                    i1 = v[z][1][(i + 1) % 4];
+            nof_idx t[6] = {o0, o1, i1, o0, i1, i0};
+            memcpy(tri + 6 * i, t, sizeof t);
+        }
+        add_facet(m, tri, 8, 1 + z, 0);
+    }
+    for (int r = 0; r < 2; r++)
+        for (int i = 0; i < 4; i++)
+            add_quad(m, v[0][r][i], v[0][r][(i + 1) % 4], v[1][r][(i + 1) % 4], v[1][r][i], 3 + r, 0);
+    double s[3] = {0.5, 0.5, 0.5};
     assert_int_equal(nof_mesh_add_seed(m, s, 1), 0);
     return m;
 }
@@ -382,13 +414,37 @@ static void sloped_facet(void **state)
     nof_mesh_free(m);
 }
 
+/* Facets with a hole: nothing is meshed inside the hole (the areas), the tunnel walls
+ * join the annuli without T-junctions. */
+static void facet_with_hole(void **state)
+{
+    (void)state;
+    nof_mesh *m = tunnel_block();
+    facet_ref *ref = reference(m, 10);
+    nof_idx np0 = m->np;
+    char msg[1024];
+    if (run(m, NULL, "{\"global\": {\"hglob\": 0.25}}", msg, sizeof msg))
+        fail_msg("%s", msg);
+    assert_surface(m, ref, 10, np0, 0.25);
+    for (nof_idx j = 0; j < m->nb; j++)
+        if (m->bfacet[j] < 2) { /* no triangle of an annulus has its centroid in the hole */
+            double c[2] = {0, 0};
+            for (int k = 0; k < 3; k++)
+                for (int d = 0; d < 2; d++)
+                    c[d] += P(m, m->bverts[3 * j + k])[d] / 3;
+            assert_false(c[0] > 1 && c[0] < 2 && c[1] > 1 && c[1] < 2);
+        }
+    free(ref);
+    nof_mesh_free(m);
+}
+
 /* A 0.01 thick layer on a box: the edges of its faces are at most 0.65 times the local
  * feature size (the distance to the opposite face), and no equatorial sphere of a triangle
  * on one face of the layer holds a point of the other face. */
 static void thin_slab(void **state)
 {
     (void)state;
-    const double t = 0.01, z1 = 0.1, w = 0.2;
+    const double t = 0.01, z1 = 0.1, w = 0.15;
     nof_mesh *m = boxes(w, w, z1, z1 + t, 0);
     facet_ref *ref = reference(m, 11);
     nof_idx np0 = m->np;
@@ -490,6 +546,7 @@ int main(void)
         cmocka_unit_test(cube),
         cmocka_unit_test(l_shape_collinear),
         cmocka_unit_test(sloped_facet),
+        cmocka_unit_test(facet_with_hole),
         cmocka_unit_test(thin_slab),
         cmocka_unit_test(region_caps),
         cmocka_unit_test(bad_input),
