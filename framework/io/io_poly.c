@@ -465,7 +465,9 @@ done:
 }
 
 /* Hash of a point's coordinates; -0.0 is folded onto 0.0 so that equal values hash
- * equally. */
+ * equally.  Every bit of the coordinates reaches the low bits the table uses (a full
+ * 64-bit mix per coordinate): lattice coordinates, whose low mantissa bits are all zero,
+ * must not pile up in a few slots. */
 static uint64_t point_hash(const double *x, int dim)
 {
     uint64_t h = 0x9e3779b97f4a7c15u;
@@ -473,10 +475,12 @@ static uint64_t point_hash(const double *x, int dim)
         double v = x[k] == 0 ? 0.0 : x[k];
         uint64_t b;
         memcpy(&b, &v, sizeof b);
-        h ^= b + 0x9e3779b97f4a7c15u + (h << 6) + (h >> 2);
-        h *= 0xff51afd7ed558ccdu;
+        h = (h ^ b) * 0xbf58476d1ce4e5b9u;
+        h ^= h >> 31;
+        h *= 0x94d049bb133111ebu;
+        h ^= h >> 29;
     }
-    return h ^ (h >> 33);
+    return h;
 }
 
 /* Open addressing over the vertices of one half, shared by both halves: a slot is claimed
