@@ -26,6 +26,8 @@
 
 #include <noffset/noffset.h>
 
+#include "surface_strips.h"
+
 enum { P_LFS, P_GRADING, P_QUALITY, P_HGLOB, P_MAXPOINTS };
 
 static const nof_param_decl params[] = {
@@ -66,6 +68,13 @@ typedef struct facet {
     int32_t sizing_side[2]; /* regions on the two sides, for the sizing only */
     double hglob;
     double lo[3], hi[3];
+    /* an extruded facet meshed as exact strips (surface_strips.h): its shape, its number of
+     * strips m (shared by the facets of one shape), their width and the spacing along the
+     * lines */
+    int strip;
+    nof3d_strip_shape shape;
+    nof_idx strip_m;
+    double strip_w, strip_s;
 } facet;
 
 /* An incidence of a PLC edge and a facet. */
@@ -96,6 +105,7 @@ typedef struct surf {
     nof_idx ninc;
     nof_idx *pts;
     nof_idx npts, pts_cap;
+    double edge_cap; /* largest spacing of the edge being discretised (strip lines) */
     uint8_t *mark; /* per mesh point (np0), scratch */
     nof_idx np0;
 } surf;
@@ -783,7 +793,7 @@ static int bisect_edge(surf *s, const plc_edge *e, const nof_idx *list, nof_idx 
     edge_point(s, e, t0, x0);
     edge_point(s, e, t1, x1);
     edge_point(s, e, tm, xm);
-    double hm = size_at(s, list, nl, xm);
+    double hm = fmin(size_at(s, list, nl, xm), s->edge_cap);
     double hmin = fmin(fmin(h01[0], h01[1]), hm);
     if (dist3(x0, x1) <= hmin)
         return 0;
@@ -804,16 +814,59 @@ static int bisect_edge(surf *s, const plc_edge *e, const nof_idx *list, nof_idx 
     return rc;
 }
 
+/* A cross edge of an extruded facet gets the points of its strip lines (the same at both
+ * ends of the facet), from a to b. */
+static int strip_cross_points(surf *s, plc_edge *e, const facet *F)
+{
+    const double *a = X(s, e->a);
+    int from0 = a[(F->shape.axis + 1) % 3] == F->shape.line0[(F->shape.axis + 1) % 3] &&
+                a[(F->shape.axis + 2) % 3] == F->shape.line0[(F->shape.axis + 2) % 3];
+    e->off = s->npts;
+    for (nof_idx q = 1; q < F->strip_m; q++) {
+        double x[3];
+        nof3d_strip_line_point(&F->shape, from0 ? q : F->strip_m - q, F->strip_m,
+                               a[F->shape.axis], x);
+        nof_idx id;
+        int rc = push_point(s, x, &id);
+        if (!rc && grow((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
+            rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+        if (rc)
+            return rc;
+        s->pts[s->npts++] = id;
+    }
+    e->n = s->npts - e->off;
+    return 0;
+}
+
 static int discretise_edges(surf *s)
 {
-    for (nof_idx i = 0; i < s->ne; i++) {
+    for (nof_idx i = 0, q = 0; i < s->ne; i++) {
         plc_edge *e = s->e + i;
+        /* the incidences are in edge order here: strip facets at this edge */
+        const facet *cross = NULL;
+        s->edge_cap = HUGE_VAL;
+        for (; q < s->ninc && s->inc[q].edge == i; q++) {
+            const facet *F = s->f + s->inc[q].facet;
+            if (!F->strip)
+                continue;
+            if (nof3d_strip_cross_edge(&F->shape, X(s, e->a), X(s, e->b)))
+                cross = F;
+            else if (nof3d_strip_long_edge(&F->shape, X(s, e->a), X(s, e->b)))
+                s->edge_cap = fmin(s->edge_cap, F->strip_s);
+        }
+        if (cross) {
+            int rc = strip_cross_points(s, e, cross);
+            if (rc)
+                return rc;
+            continue;
+        }
         memset(s->mark, 0, (size_t)s->np0);
         s->mark[e->a] = s->mark[e->b] = 1;
         nof_idx *list, nl;
         if (untouched_prims(s, &list, &nl))
             return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
-        double h01[2] = {size_at(s, list, nl, X(s, e->a)), size_at(s, list, nl, X(s, e->b))};
+        double h01[2] = {fmin(size_at(s, list, nl, X(s, e->a)), s->edge_cap),
+                         fmin(size_at(s, list, nl, X(s, e->b)), s->edge_cap)};
         e->off = s->npts;
         int rc = bisect_edge(s, e, list, nl, 0, 1, h01, 0);
         e->n = s->npts - e->off;
@@ -1204,6 +1257,196 @@ static int facet_output(facet_work *w, nof_idx **out, nof_idx *nout, nof_idx *ca
     return 0;
 }
 
+/* Extruded facets (surface_strips.h): the shape of each, its size (the smallest of the
+ * size function at its vertices and input triangles' centroids), and per shape the number
+ * of strips, so that every facet of one shape and both ends of each agree. */
+enum { STRIP_LFS_PERCENT = 65 };
+#define STRIP_LFS (STRIP_LFS_PERCENT / 100.0)
+
+static void strips_prepare(surf *s)
+{
+    /* a strip cannot be refined later without leaving its exact planes, so its size always
+     * keeps the equatorial spheres clear of non-incident features (the sphere argument's
+     * factor), whatever looser factor the flat facets use */
+    double c = s->c;
+    s->c = fmin(c, STRIP_LFS);
+    for (nof_idx fi = 0; fi < s->nf; fi++) {
+        facet *F = s->f + fi;
+        F->strip = nof3d_strip_detect(s->m->xyz, F->vert, F->nvert, &F->shape);
+        if (!F->strip)
+            continue;
+        double h = HUGE_VAL;
+        for (nof_idx q = 0; q < F->nvert; q++)
+            h = fmin(h, size_at(s, F->lfs, F->nlfs, X(s, F->vert[q])));
+        for (nof_idx q = 0; q < F->ntri; q++) {
+            double g[3] = {0, 0, 0};
+            for (int i = 0; i < 3; i++)
+                for (int k = 0; k < 3; k++)
+                    g[k] += X(s, F->tri[3 * q + i])[k] / 3;
+            h = fmin(h, size_at(s, F->lfs, F->nlfs, g));
+        }
+        /* legs of h / sqrt 2: the strips' right triangles then have edges of at most h */
+        F->strip_s = h * M_SQRT1_2;
+    }
+    s->c = c;
+    for (nof_idx fi = 0; fi < s->nf; fi++) {
+        facet *F = s->f + fi;
+        if (!F->strip || F->strip_m)
+            continue;
+        double h = HUGE_VAL;
+        for (nof_idx gi = fi; gi < s->nf; gi++) {
+            const facet *G = s->f + gi;
+            if (G->strip && G->shape.axis == F->shape.axis &&
+                !memcmp(G->shape.line0, F->shape.line0, sizeof G->shape.line0) &&
+                !memcmp(G->shape.line1, F->shape.line1, sizeof G->shape.line1))
+                h = fmin(h, G->strip_s);
+        }
+        double w = nof3d_strip_width(&F->shape);
+        double m = ceil(w / h);
+        nof_idx nm = !(m >= 1) ? 1 : m > 1e6 ? 1000000 : (nof_idx)m;
+        for (nof_idx gi = fi; gi < s->nf; gi++) {
+            facet *G = s->f + gi;
+            if (G->strip && G->shape.axis == F->shape.axis &&
+                !memcmp(G->shape.line0, F->shape.line0, sizeof G->shape.line0) &&
+                !memcmp(G->shape.line1, F->shape.line1, sizeof G->shape.line1)) {
+                G->strip_m = nm;
+                G->strip_w = w / (double)nm;
+                /* along the lines at most the strips' width: the diametral spheres of the
+                 * fold edges on the lines then hold no point of the next line */
+                G->strip_s = fmin(G->strip_s, G->strip_w);
+            }
+        }
+    }
+}
+
+static const double *sort_xyz;
+static int sort_axis;
+static int cmp_along_axis(const void *x, const void *y)
+{
+    double p = sort_xyz[3 * (size_t)*(const nof_idx *)x + sort_axis];
+    double q = sort_xyz[3 * (size_t)*(const nof_idx *)y + sort_axis];
+    return p < q ? -1 : p > q;
+}
+
+/* An extruded facet as exact strips: its boundary points sorted onto the m+1 lines, the
+ * interior lines filled at the strips' spacing, every strip zipped (Delaunay in its plane),
+ * oriented as the reference input triangle. */
+static int strip_facet_output(surf *s, const facet *F, const incidence *inc, nof_idx ninc,
+                              nof_idx **out, nof_idx *nout, nof_idx *cap)
+{
+    const nof_host *h = s->h;
+    const nof3d_strip_shape *sh = &F->shape;
+    nof_idx m = F->strip_m, nb = F->nvert;
+    for (nof_idx i = 0; i < ninc; i++)
+        nb += s->e[inc[i].edge].n;
+    double len = sh->dmax - sh->dmin, nd = ceil(len / F->strip_s);
+    nof_idx ninner = !(nd >= 1) ? 1 : nd > 1e7 ? 10000000 : (nof_idx)nd;
+    /* lines: line k holds ids lin[start[k] .. start[k] + cnt[k]) */
+    size_t total = (size_t)nb + (size_t)(m > 1 ? m - 1 : 0) * ninner;
+    nof_idx *lin = malloc((total ? total : 1) * sizeof *lin);
+    nof_idx *line_of = malloc((size_t)(nb ? nb : 1) * sizeof *line_of);
+    nof_idx *bid = malloc((size_t)(nb ? nb : 1) * sizeof *bid);
+    size_t *start = calloc((size_t)m + 2, sizeof *start);
+    nof_idx *tri = NULL;
+    int rc = lin && line_of && bid && start ? 0 : h->fail(s->st, NOF_ENOMEM, "out of memory");
+    nof_idx n = 0;
+    if (!rc) {
+        memcpy(bid, F->vert, (size_t)F->nvert * sizeof *bid);
+        n = F->nvert;
+        for (nof_idx i = 0; i < ninc; i++) {
+            const plc_edge *e = s->e + inc[i].edge;
+            memcpy(bid + n, s->pts + e->off, (size_t)e->n * sizeof *bid);
+            n += e->n;
+        }
+    }
+    int c0 = (sh->axis + 1) % 3, c1 = (sh->axis + 2) % 3;
+    for (nof_idx i = 0; i < n && !rc; i++) {
+        const double *x = X(s, bid[i]);
+        nof_idx k = NOF_NONE;
+        for (nof_idx q = 0; q <= m; q++) {
+            double y[3];
+            nof3d_strip_line_point(sh, q, m, x[sh->axis], y);
+            if (y[c0] == x[c0] && y[c1] == x[c1]) {
+                k = q;
+                break;
+            }
+        }
+        if (k == NOF_NONE)
+            rc = h->fail(s->st, NOF_EALGO, "facet %d: boundary point %d is on none of its strip "
+                         "lines", (int)F->id, (int)bid[i]);
+        else
+            line_of[i] = k;
+    }
+    for (nof_idx i = 0; i < n && !rc; i++)
+        start[line_of[i] + 1]++;
+    for (nof_idx k = 1; k < m && !rc; k++)
+        start[k + 1] += ninner - 1;
+    for (nof_idx k = 0; k <= m && !rc; k++)
+        start[k + 1] += start[k];
+    size_t *fill = NULL;
+    if (!rc && !(fill = malloc(((size_t)m + 1) * sizeof *fill)))
+        rc = h->fail(s->st, NOF_ENOMEM, "out of memory");
+    if (!rc) {
+        memcpy(fill, start, ((size_t)m + 1) * sizeof *fill);
+        for (nof_idx i = 0; i < n; i++)
+            lin[fill[line_of[i]]++] = bid[i];
+        for (nof_idx k = 1; k < m && !rc; k++)
+            for (nof_idx j = 1; j < ninner && !rc; j++) {
+                double x[3], d = sh->dmin + ((double)j / (double)ninner) * len;
+                nof3d_strip_line_point(sh, k, m, d, x);
+                nof_idx id;
+                if (!(rc = push_point(s, x, &id)))
+                    lin[fill[k]++] = id;
+            }
+    }
+    free(fill);
+    /* the lines sorted along the axis, from dmin to dmax */
+    sort_xyz = s->m->xyz;
+    sort_axis = sh->axis;
+    for (nof_idx k = 0; k <= m && !rc; k++) {
+        nof_idx *L = lin + start[k], cnt = (nof_idx)(start[k + 1] - start[k]);
+        qsort(L, (size_t)cnt, sizeof *L, cmp_along_axis);
+        if (cnt < 2 || X(s, L[0])[sh->axis] != sh->dmin || X(s, L[cnt - 1])[sh->axis] != sh->dmax)
+            rc = h->fail(s->st, NOF_EALGO, "facet %d: strip line %d does not span the facet",
+                         (int)F->id, (int)k);
+    }
+    if (!rc && !(tri = malloc(3 * (total ? total : 1) * sizeof *tri)))
+        rc = h->fail(s->st, NOF_ENOMEM, "out of memory");
+    const nof_idx *rt = F->tri + 3 * F->ref;
+    double ab[3], ac[3], nin[3];
+    sub3(X(s, rt[1]), X(s, rt[0]), ab);
+    sub3(X(s, rt[2]), X(s, rt[0]), ac);
+    cross3(ab, ac, nin);
+    for (nof_idx k = 0; k < m && !rc; k++) {
+        nof_idx nt = nof3d_strip_zip(h, s->m->xyz, sh->axis, lin + start[k],
+                                     (nof_idx)(start[k + 1] - start[k]), lin + start[k + 1],
+                                     (nof_idx)(start[k + 2] - start[k + 1]), tri);
+        if (grow((void **)out, cap, *nout + nt, 3 * sizeof **out)) {
+            rc = h->fail(s->st, NOF_ENOMEM, "out of memory");
+            break;
+        }
+        for (nof_idx t = 0; t < nt; t++) {
+            nof_idx *o = *out + 3 * (size_t)(*nout)++;
+            memcpy(o, tri + 3 * t, 3 * sizeof *o);
+            double u[3], v[3], nt3[3];
+            sub3(X(s, o[1]), X(s, o[0]), u);
+            sub3(X(s, o[2]), X(s, o[0]), v);
+            cross3(u, v, nt3);
+            if (dot3(nt3, nin) < 0) {
+                nof_idx tmp = o[1];
+                o[1] = o[2];
+                o[2] = tmp;
+            }
+        }
+    }
+    free(lin);
+    free(line_of);
+    free(bid);
+    free(start);
+    free(tri);
+    return rc;
+}
+
 static int cmp_inc_facet(const void *x, const void *y)
 {
     const incidence *p = x, *q = y;
@@ -1222,7 +1465,7 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         return h->fail(st, NOF_EINVAL, "3d-surface needs a geometry with facets (no boundary "
                        "triangles)");
     double t0 = h->wtime();
-    surf s = {.h = h, .st = st, .m = m, .c = h->param_real(st, P_LFS),
+    surf s = {.h = h, .st = st, .m = m, .c = h->param_real(st, P_LFS), .edge_cap = HUGE_VAL,
               .g = h->param_real(st, P_GRADING), .quality = h->param_real(st, P_QUALITY),
               .budget = h->param_int(st, P_MAXPOINTS), .np0 = m->np};
     s.mark = malloc((size_t)(m->np ? m->np : 1));
@@ -1244,6 +1487,8 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
             rc = h->fail(st, NOF_ENOMEM, "out of memory");
     }
     if (!rc)
+        strips_prepare(&s);
+    if (!rc)
         rc = discretise_edges(&s);
     nof_idx nedgepts = s.npts;
     if (!rc)
@@ -1255,6 +1500,18 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         facet_work w = {.s = &s, .F = s.f + fi};
         frame_make(&s, w.F, &w.fr);
         nof_idx before = nout;
+        if (w.F->strip) {
+            rc = strip_facet_output(&s, w.F, s.inc + i0, i1 - i0, &out, &nout, &ocap);
+            if (!rc)
+                h->log(st, NOF_LOG_DEBUG, "facet %d (marker %d): %d strips, %d triangles",
+                       (int)w.F->id, (int)w.F->marker, (int)w.F->strip_m, (int)(nout - before));
+            if (!rc && grow((void **)&outfacet, &ofcap, nout, sizeof *outfacet))
+                rc = h->fail(st, NOF_ENOMEM, "out of memory");
+            for (nof_idx q = before; q < nout && !rc; q++)
+                outfacet[q] = fi;
+            i0 = i1;
+            continue;
+        }
         rc = facet_cdt(&w, s.inc + i0, i1 - i0);
         if (!rc)
             rc = facet_refine(&w);
