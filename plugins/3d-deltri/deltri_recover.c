@@ -310,6 +310,40 @@ static int apply_splits(deltri *d)
     return 0;
 }
 
+/* Is the midpoint of ab exactly representable (a + b exact in every coordinate)?  Then it
+ * lies exactly on ab, and on the plane of an exactly planar strip or facet. */
+static int exact_midpoint(const double *a, const double *b)
+{
+    for (int k = 0; k < 3; k++) {
+        double s = a[k] + b[k], bb = s - a[k];
+        if ((a[k] - (s - bb)) + (b[k] - bb) != 0)
+            return 0;
+    }
+    return 1;
+}
+
+/* The edge of triangle t to bisect when it fails: its longest edge, unless that one's
+ * midpoint would be rounded while an edge at least half as long has an exact midpoint (a
+ * rounded midpoint on a sloped facet is off its plane: every edge near it becomes a fold). */
+static int split_edge_of(const deltri *d, const nof_idx *t, int longest)
+{
+    const double *p = P(d, t[longest]), *q = P(d, t[(longest + 1) % 3]);
+    if (exact_midpoint(p, q))
+        return longest;
+    double l = dist2(p, q);
+    int best = longest;
+    double bl = -1;
+    for (int k = 0; k < 3; k++) {
+        const double *a = P(d, t[k]), *b = P(d, t[(k + 1) % 3]);
+        double lk = dist2(a, b);
+        if (k != longest && lk >= 0.25 * l && lk > bl && exact_midpoint(a, b)) {
+            best = k;
+            bl = lk;
+        }
+    }
+    return best;
+}
+
 static nof_idx longest_edge(const deltri *d, const nof_idx *t)
 {
     int best = 0;
@@ -551,6 +585,8 @@ static int recover(deltri *d)
                 continue;
             if (rc)
                 return d->h->fail(d->st, rc, "%s", d->h->dt3->error(d->dt));
+            if (!too_long)
+                k = split_edge_of(d, t, k);
             rc = queue_split(d, t[k], t[(k + 1) % 3]);
             changed = 1;
         }
