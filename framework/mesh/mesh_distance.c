@@ -49,6 +49,13 @@ double nof_point_triangle_distance3d(const nof_mesh *m, nof_idx j, const double 
             w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
             v = 1 - w;
         } else {
+            /* inside: the distance to the plane, which the barycentric products (they
+             * cancel on long thin triangles, the strips of extruded facets) would blur */
+            double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2],
+                           ab[0] * ac[1] - ab[1] * ac[0]};
+            double nn = sqrt(dot3(n, n));
+            if (nn > 0)
+                return fabs(dot3(n, ap)) / nn;
             double den = va + vb + vc;
             v = den != 0 ? vb / den : 0;
             w = den != 0 ? vc / den : 0;
