@@ -118,6 +118,10 @@ static int collect_long_edges(refine3d *r, size_t *nsurface)
             r->e[r->ne++] = (long_edge){a, b, len2, surface, region};
         }
     }
+    if (r->ne == 0) { /* (qsort must not see the NULL of an empty list) */
+        *nsurface = 0;
+        return 0;
+    }
     qsort(r->e, r->ne, sizeof *r->e, cmp_edge_ids);
     size_t m = 0;
     for (size_t i = 0; i < r->ne; i++) {
