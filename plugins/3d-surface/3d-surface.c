@@ -818,7 +818,8 @@ static int bisect_edge(surf *s, const plc_edge *e, const nof_idx *list, nof_idx 
  * ends of the facet), from a to b. */
 static int strip_cross_points(surf *s, plc_edge *e, const facet *F)
 {
-    const double *a = X(s, e->a);
+    double a[3]; /* a copy: adding points may move the coordinates */
+    memcpy(a, X(s, e->a), sizeof a);
     int from0 = a[(F->shape.axis + 1) % 3] == F->shape.line0[(F->shape.axis + 1) % 3] &&
                 a[(F->shape.axis + 2) % 3] == F->shape.line0[(F->shape.axis + 2) % 3];
     e->off = s->npts;
