@@ -13,6 +13,11 @@
  * seeds, so no point location walk is needed.  The CDK may leave faces locally
  * non-Delaunay (its cavity does not cross constraints and is shrunk to a star): they are
  * counted and reported; 3d-bmcdt restores the BMCDT afterwards.
+ *
+ * A midpoint inside the equatorial sphere of a surface triangle that is not axis-aligned
+ * (the exact strips 3d-surface makes of sloped facets) is not inserted: 3d-bmcdt could
+ * repair it only by a rounded point off that plane, after which every edge around it is a
+ * fold.  Such edges may stay long (reported, with a warning when a round gets stuck).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -191,6 +196,64 @@ static int32_t edge_seeds(refine3d *r, nof_idx a, nof_idx b, const double *x, no
     return ns;
 }
 
+/* Would x intrude the equatorial sphere of a surface triangle that is not axis-aligned, or
+ * the diametral sphere of one of its edges?
+ * Such a triangle (a sloped strip of 3d-surface) can be split again only off its exact
+ * plane, which makes every edge near it a fold; so x is not inserted there.  The surface
+ * triangles whose sphere holds x are faces of tetrahedra whose circumsphere holds x (a
+ * sphere through a Delaunay face's circle holds that face's equatorial half-ball on its
+ * centre's side), found by a bounded search from the seeds over such tetrahedra. */
+static int encroaches_sloped_surface(refine3d *r, const double *x, const nof_idx *seeds,
+                                     int32_t nseeds, nof_idx *stack, int32_t maxstack)
+{
+    const nof_host *h = r->h;
+    int32_t top = 0, seen = 0;
+    for (int32_t i = 0; i < nseeds && top < maxstack; i++)
+        stack[top++] = seeds[i];
+    while (top > 0 && seen < maxstack) {
+        nof_idx t = stack[--top], v[4], n[4];
+        uint32_t lock;
+        seen++;
+        if (h->dt3->tet(r->dt, t, v, n, &lock))
+            continue;
+        const double *p[4];
+        for (int i = 0; i < 4; i++)
+            p[i] = h->dt3->point(r->dt, v[i]);
+        for (int f = 0; f < 4; f++) {
+            const double *q[3];
+            for (int i = 0, k = 0; i < 4; i++)
+                if (i != f)
+                    q[k++] = p[i];
+            if (((lock >> f) & 1u) || n[f] == NOF_NONE) {
+                int axis_aligned = 0;
+                for (int k = 0; k < 3; k++)
+                    axis_aligned |= q[0][k] == q[1][k] && q[0][k] == q[2][k];
+                if (axis_aligned)
+                    continue;
+                if (h->pred->in_equatorial(q[0], q[1], q[2], x) > 0)
+                    return 1;
+                for (int k = 0; k < 3; k++) /* its edges are folds: their diametral spheres */
+                    if (h->pred->in_diametral(3, q[k], q[(k + 1) % 3], x) > 0)
+                        return 1;
+                continue;
+            }
+            /* go on into neighbours whose circumsphere holds x (cheap bound on the walk) */
+            nof_idx u = n[f] >> 2, w[4];
+            if (top < maxstack && !h->dt3->tet(r->dt, u, w, NULL, NULL)) {
+                const double *pw[4];
+                for (int i = 0; i < 4; i++)
+                    pw[i] = h->dt3->point(r->dt, w[i]);
+                int back = 0;
+                for (int i = 0; i < top; i++)
+                    back |= stack[i] == u;
+                if (!back && h->pred->insphere(pw[0], pw[1], pw[2], pw[3], x) > 0)
+                    stack[top++] = u;
+            }
+        }
+    }
+    return 0;
+}
+
 static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
 {
     if (m->dim != 3)
@@ -235,7 +298,9 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     int maxrounds = (int)h->param_int(st, P_MAXROUNDS), round = 0;
     size_t nsurface = 0, left = 0;
     enum { MAXSEEDS = 4096 };
-    nof_idx *seeds = malloc(MAXSEEDS * sizeof *seeds);
+    enum { MAXWALK = 256 };
+    nof_idx *seeds = malloc(MAXSEEDS * sizeof *seeds), walk[MAXWALK];
+    int64_t kept_off = 0;
     if (!seeds) {
         rc = h->fail(st, NOF_ENOMEM, "out of memory");
         goto out;
@@ -255,6 +320,7 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
             break;
         }
         h->log(st, NOF_LOG_DEBUG, "round %d: %zu long edges", round, r.ne);
+        int64_t added0 = added;
         for (size_t i = 0; i < r.ne && added < budget; i++) {
             const double *pa = h->dt3->point(r.dt, r.e[i].a), *pb = h->dt3->point(r.dt, r.e[i].b);
             double x[3];
@@ -263,6 +329,10 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
             int32_t ns = edge_seeds(&r, r.e[i].a, r.e[i].b, x, seeds, MAXSEEDS);
             if (ns == 0)
                 continue; /* the edge went away with an earlier insertion of this round */
+            if (encroaches_sloped_surface(&r, x, seeds, ns, walk, MAXWALK)) {
+                kept_off++;
+                continue;
+            }
             nof_dt3_insert_info info;
             if ((rc = h->dt3->cdk_insert(r.dt, x, seeds, ns, &info))) {
                 rc = h->fail(st, rc, "%s", h->dt3->error(r.dt));
@@ -276,6 +346,12 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         }
         if (rc)
             break;
+        if (added == added0) { /* every midpoint left would intrude a sloped surface */
+            h->log(st, NOF_LOG_WARN, "%zu edges stay longer than their region's maxedgelength: "
+                   "their midpoints would intrude the equatorial sphere of a sloped surface "
+                   "triangle", r.ne);
+            break;
+        }
     }
     free(seeds);
     if (rc)
@@ -299,6 +375,7 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     h->report(st, "cdk_shrunk_tetrahedra", (double)shrunk);
     h->report(st, "long_edges_left", (double)left);
     h->report(st, "long_surface_edges", (double)nsurface);
+    h->report(st, "midpoints_kept_off_sloped_surface", (double)kept_off);
 out:
     h->dt3->destroy(r.dt);
     free(r.lmax);
