@@ -12,7 +12,9 @@
  * part of its Voronoi face in R's tetrahedra (from circumcentres, not the cotangent
  * formula: in 3D that is the finite-element coupling, which a Delaunay mesh does not keep
  * positive), in floating point (not exact: see docs/check.md); a sum below -1e-10 of its
- * terms' magnitude counts as negative. */
+ * terms' magnitude (plus 64 ulps of the edge length, for couplings that are exactly zero)
+ * counts as negative. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -396,7 +398,9 @@ static int box3(chk_ctx *c)
             g->box_volume += fabs(w) * e2 / 3.0;
             r->box_edges++;
             minc = fmin(minc, w);
-            if (w < -1e-10 * mag) {
+            /* relative to the terms, and to the edge for the rounding of couplings that are
+             * exactly zero (cospherical tetrahedra: all Voronoi vertices coincide) */
+            if (w < -(1e-10 * mag + 64.0 * DBL_EPSILON * sqrt(e2))) {
                 nof_idx key[2] = {a, loc[i].b};
                 if (bsearch(key, be, (size_t)nbe, 2 * sizeof *be, cmp_pair))
                     r->box_negative_halves++;
