@@ -209,6 +209,19 @@ static double tri_area(const double *a, const double *b, const double *cc)
     return 0.5 * sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 }
 
+typedef struct tg_by_x {
+    double x;
+    int64_t k;
+} tg_by_x;
+
+static int cmp_tg_x(const void *a, const void *b)
+{
+    const tg_by_x *p = a, *q = b;
+    if (p->x != q->x)
+        return p->x < q->x ? -1 : 1;
+    return (p->k > q->k) - (p->k < q->k);
+}
+
 /* 3D: the mesh faces lying in one planar geometry facet (its triangles tg[0..n)) cover its
  * area.  A face lies in the facet when its vertices and its centroid do (tolerance).  The
  * facet, not each of its triangles, is the unit: a mesh need not keep the diagonals the
@@ -231,6 +244,21 @@ static int facet_recovered(chk_ctx *c, const tri_geom *tg, int64_t n, int64_t *s
         return 0;
     }
     qsort(g.pts, (size_t)g.npts, sizeof *g.pts, cmp_idx);
+    /* the facet's triangles by centroid x: a face centroid is tested only against those
+     * whose ball can hold it (a geometry that is itself a fine surface mesh has 1e5 of
+     * them in one facet) */
+    tg_by_x *byx = malloc((size_t)(n ? n : 1) * sizeof *byx);
+    if (!byx) {
+        free(g.pts);
+        *rc = NOMEM(c);
+        return 0;
+    }
+    double reach = 0.0;
+    for (int64_t k = 0; k < n; k++) {
+        byx[k] = (tg_by_x){tg[k].ctr[0], k};
+        reach = fmax(reach, tg[k].rad + 2.0 * tg[k].tol);
+    }
+    qsort(byx, (size_t)n, sizeof *byx, cmp_tg_x);
     double covered = 0.0;
     for (int64_t i = 0; i < g.npts; i++) {
         nof_idx p = g.pts[i];
@@ -250,8 +278,16 @@ static int facet_recovered(chk_ctx *c, const tri_geom *tg, int64_t n, int64_t *s
                 double ctr[3] = {(A[0] + B[0] + C[0]) / 3.0, (A[1] + B[1] + C[1]) / 3.0,
                                  (A[2] + B[2] + C[2]) / 3.0};
                 int inside = 0;
-                for (int64_t k = 0; k < n && !inside; k++)
-                    inside = on_triangle(&tg[k], ctr);
+                int64_t lo = 0, hi = n;
+                while (lo < hi) { /* first triangle with centroid x >= ctr x - reach */
+                    int64_t mid = lo + (hi - lo) / 2;
+                    if (byx[mid].x < ctr[0] - reach)
+                        lo = mid + 1;
+                    else
+                        hi = mid;
+                }
+                for (int64_t q2 = lo; q2 < n && !inside && byx[q2].x <= ctr[0] + reach; q2++)
+                    inside = on_triangle(&tg[byx[q2].k], ctr);
                 if (!inside)
                     continue;
                 c->fc[fi].kind |= CHK_FK_GEOMETRY;
@@ -260,6 +296,7 @@ static int facet_recovered(chk_ctx *c, const tri_geom *tg, int64_t n, int64_t *s
         }
     }
     free(g.pts);
+    free(byx);
     return area > 0 && fabs(covered - area) <= 1e-9 * area + slack;
 }
 
