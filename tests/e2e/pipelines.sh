@@ -6,11 +6,10 @@
 GEO="$SHARED/geometry"
 VERIFY="$SHARED/tools/verify/verify.py"
 [ -d "$GEO" ] || { echo "no shared geometries at $GEO"; exit 1; }
-# Known open case (issue 8): rounded-field-oxide's isotropic mesh (a 0.02 um gate oxide
-# over 36 um^2: 2e5 points, 8.6e5 tetrahedra) is made in about 20 s, but the exact check's
-# 3D conformity test then takes minutes on it.  It still runs, with a short budget, and is
-# reported as XFAIL; one that starts to pass is reported as XPASS so the entry can go.
-XFAIL="3d-isotropic:rounded-field-oxide"
+# Known open cases, as "pipeline:geometry" (none at present).  They still run, with a short
+# budget, and are reported as XFAIL; one that starts to pass is reported as XPASS so the
+# entry can go.
+XFAIL=""
 is_xfail() { case " $XFAIL " in *" $1 "*) return 0 ;; esac; return 1; }
 for pipe in "$TOP"/pipelines/*.json; do
     pname=$(basename "$pipe" .json)
