@@ -493,7 +493,10 @@ static void run_random(void (*check)(const double *), enum shape shape, int dim,
 {
     double p[16];
     mismatches = 0;
-    for (int i = 0; i < NRANDOM; i++) {
+    /* valgrind runs (NOF_TEST_QUICK) check memory use, not coverage: a tenth of the inputs;
+     * the plain and sanitizer runs keep the 10^6 of the issue */
+    int n = getenv("NOF_TEST_QUICK") ? NRANDOM / 10 : NRANDOM;
+    for (int i = 0; i < n; i++) {
         gen_points(i % KIND_COUNT, shape, dim, npts, p);
         check(p);
     }
