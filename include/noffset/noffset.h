@@ -2,6 +2,7 @@
 #ifndef NOFFSET_NOFFSET_H
 #define NOFFSET_NOFFSET_H
 #include "abi.h"
+#include "array.h"
 #include "delaunay2d.h"
 #include "delaunay3d.h"
 #include "host.h"

@@ -60,20 +60,6 @@ typedef struct deltri {
     int all_dirty;
 } deltri;
 
-static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
-{
-    if (want <= *cap)
-        return 0;
-    nof_idx n = *cap ? *cap : 64;
-    while (n < want)
-        n *= 2;
-    void *q = realloc(*p, (size_t)n * size);
-    if (!q)
-        return NOF_ENOMEM;
-    *p = q;
-    *cap = n;
-    return 0;
-}
 
 static int surf_add(deltri *d, nof_idx a, nof_idx b, nof_idx c, int32_t marker, int32_t facet,
                     uint32_t flags, double hmax)
@@ -81,19 +67,19 @@ static int surf_add(deltri *d, nof_idx a, nof_idx b, nof_idx c, int32_t marker, 
     surface *s = &d->s;
     if (s->n == s->cap) {
         nof_idx cap = s->cap;
-        if (grow((void **)&s->tri, &cap, s->n + 1, 3 * sizeof *s->tri))
+        if (nof_array_reserve((void **)&s->tri, &cap, s->n + 1, 3 * sizeof *s->tri))
             return NOF_ENOMEM;
         cap = s->cap;
-        if (grow((void **)&s->marker, &cap, s->n + 1, sizeof *s->marker))
+        if (nof_array_reserve((void **)&s->marker, &cap, s->n + 1, sizeof *s->marker))
             return NOF_ENOMEM;
         cap = s->cap;
-        if (grow((void **)&s->facet, &cap, s->n + 1, sizeof *s->facet))
+        if (nof_array_reserve((void **)&s->facet, &cap, s->n + 1, sizeof *s->facet))
             return NOF_ENOMEM;
         cap = s->cap;
-        if (grow((void **)&s->flags, &cap, s->n + 1, sizeof *s->flags))
+        if (nof_array_reserve((void **)&s->flags, &cap, s->n + 1, sizeof *s->flags))
             return NOF_ENOMEM;
         cap = s->cap;
-        if (grow((void **)&s->hmax, &cap, s->n + 1, sizeof *s->hmax))
+        if (nof_array_reserve((void **)&s->hmax, &cap, s->n + 1, sizeof *s->hmax))
             return NOF_ENOMEM;
         s->cap = cap;
     }
@@ -187,7 +173,7 @@ static int mark_near_new(deltri *d, nof_idx id0)
 {
     const nof_host *h = d->h;
     nof_idx np = h->dt3->npoints(d->dt), nslots = h->dt3->tet_slots(d->dt);
-    if (grow((void **)&d->near_new, &d->near_cap, np, 1))
+    if (nof_array_reserve((void **)&d->near_new, &d->near_cap, np, 1))
         return h->fail(d->st, NOF_ENOMEM, "out of memory");
     memset(d->near_new, 0, (size_t)np);
     for (nof_idx t = 0; t < nslots; t++) {
@@ -204,7 +190,7 @@ static int mark_near_new(deltri *d, nof_idx id0)
 
 static int queue_split(deltri *d, nof_idx a, nof_idx b)
 {
-    if (grow((void **)&d->sp, &d->sp_cap, d->nsp + 1, sizeof *d->sp))
+    if (nof_array_reserve((void **)&d->sp, &d->sp_cap, d->nsp + 1, sizeof *d->sp))
         return d->h->fail(d->st, NOF_ENOMEM, "out of memory");
     d->sp[d->nsp++] = (split_rec){a < b ? a : b, a < b ? b : a, NOF_NONE};
     return 0;
@@ -251,7 +237,7 @@ static int apply_splits(deltri *d)
     nof_idx id0 = h->dt3->npoints(d->dt);
     if (!rc && (rc = h->dt3->insert_points(d->dt, x, n, merged)))
         rc = h->fail(d->st, rc, "%s", h->dt3->error(d->dt));
-    if (!rc && grow((void **)&d->dt2mesh, &d->dt2mesh_cap, id0 + n, sizeof *d->dt2mesh))
+    if (!rc && nof_array_reserve((void **)&d->dt2mesh, &d->dt2mesh_cap, id0 + n, sizeof *d->dt2mesh))
         rc = NOF_ENOMEM;
     for (nof_idx i = 0; i < n && !rc; i++) {
         if (merged[i] != id0 + i) {
@@ -903,7 +889,7 @@ int nof3d_recover_surface(const nof_host *h, nof_stage *st, nof_mesh *m,
             rc = h->fail(st, NOF_EGEOM, "points %d and %d coincide", (int)merged[i], (int)i);
             goto out;
         }
-    if (grow((void **)&d.dt2mesh, &d.dt2mesh_cap, m->np + 8, sizeof *d.dt2mesh)) {
+    if (nof_array_reserve((void **)&d.dt2mesh, &d.dt2mesh_cap, m->np + 8, sizeof *d.dt2mesh)) {
         rc = h->fail(st, NOF_ENOMEM, "out of memory");
         goto out;
     }

@@ -265,20 +265,6 @@ static int size_below(const surf *s, const facet *F, const double *x, double L)
 
 /* ---- tables ---- */
 
-static int grow(void **p, nof_idx *cap, nof_idx want, size_t size)
-{
-    if (want <= *cap)
-        return 0;
-    nof_idx n = *cap ? *cap : 64;
-    while (n < want)
-        n *= 2;
-    void *q = realloc(*p, (size_t)n * size);
-    if (!q)
-        return NOF_ENOMEM;
-    *p = q;
-    *cap = n;
-    return 0;
-}
 
 static int cmp_idx(const void *x, const void *y)
 {
@@ -479,7 +465,7 @@ static int build_edges(surf *s)
             }
         }
         if (!rc && (bounds || nfacets >= 2)) {
-            if (grow((void **)&s->e, &ecap, s->ne + 1, sizeof *s->e)) {
+            if (nof_array_reserve((void **)&s->e, &ecap, s->ne + 1, sizeof *s->e)) {
                 rc = NOF_ENOMEM;
                 break;
             }
@@ -488,7 +474,7 @@ static int build_edges(surf *s)
                 if (q > i && r[q].facet == r[q - 1].facet)
                     continue;
                 int once = q + 1 == j || r[q + 1].facet != r[q].facet;
-                if (grow((void **)&s->inc, &icap, s->ninc + 1, sizeof *s->inc))
+                if (nof_array_reserve((void **)&s->inc, &icap, s->ninc + 1, sizeof *s->inc))
                     rc = NOF_ENOMEM;
                 else
                     s->inc[s->ninc++] = (incidence){s->ne, r[q].facet, once ? r[q].third : NOF_NONE};
@@ -805,7 +791,7 @@ static int bisect_edge(surf *s, const plc_edge *e, const nof_idx *list, nof_idx 
     nof_idx id;
     if (!rc)
         rc = push_point(s, xm, &id);
-    if (!rc && grow((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
+    if (!rc && nof_array_reserve((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
         rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
     if (!rc)
         s->pts[s->npts++] = id;
@@ -829,7 +815,7 @@ static int strip_cross_points(surf *s, plc_edge *e, const facet *F)
                                a[F->shape.axis], x);
         nof_idx id;
         int rc = push_point(s, x, &id);
-        if (!rc && grow((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
+        if (!rc && nof_array_reserve((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
             rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
         if (rc)
             return rc;
@@ -1114,7 +1100,7 @@ static int insert_at(facet_work *w, nof_idx t, const double *xy)
     if (w->s->added >= w->s->budget)
         return w->s->h->fail(w->s->st, NOF_EALGO, "the surface needs more than maxpoints = %lld "
                              "new points", (long long)w->s->budget);
-    if (grow((void **)&w->newxyz, &w->new_cap, w->nnew + 1, 3 * sizeof *w->newxyz))
+    if (nof_array_reserve((void **)&w->newxyz, &w->new_cap, w->nnew + 1, 3 * sizeof *w->newxyz))
         return w->s->h->fail(w->s->st, NOF_ENOMEM, "out of memory");
     nof_dt2_insert_info info;
     int rc = k->insert(w->dt, xy, t, &info);
@@ -1146,7 +1132,7 @@ static int facet_refine(facet_work *w)
             if (t < good_cap / 3 && !memcmp(good + 3 * (size_t)t, v, sizeof v))
                 continue; /* unchanged since it was found good */
             nof_idx old_cap = good_cap;
-            if (grow((void **)&good, &good_cap, 3 * (t + 1), sizeof *good)) {
+            if (nof_array_reserve((void **)&good, &good_cap, 3 * (t + 1), sizeof *good)) {
                 rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
                 break;
             }
@@ -1244,7 +1230,7 @@ static int facet_output(facet_work *w, nof_idx **out, nof_idx *nout, nof_idx *ca
     for (nof_idx t = 0; t < k->ntriangles(w->dt); t++) {
         if (k->is_infinite(w->dt, t) || k->tri_label(w->dt, t) != INSIDE)
             continue;
-        if (grow((void **)out, cap, *nout + 1, 3 * sizeof **out)) {
+        if (nof_array_reserve((void **)out, cap, *nout + 1, 3 * sizeof **out)) {
             free(newid);
             return h->fail(s->st, NOF_ENOMEM, "out of memory");
         }
@@ -1422,7 +1408,7 @@ static int strip_facet_output(surf *s, const facet *F, const incidence *inc, nof
         nof_idx nt = nof3d_strip_zip(h, s->m->xyz, sh->axis, lin + start[k],
                                      (nof_idx)(start[k + 1] - start[k]), lin + start[k + 1],
                                      (nof_idx)(start[k + 2] - start[k + 1]), tri);
-        if (grow((void **)out, cap, *nout + nt, 3 * sizeof **out)) {
+        if (nof_array_reserve((void **)out, cap, *nout + nt, 3 * sizeof **out)) {
             rc = h->fail(s->st, NOF_ENOMEM, "out of memory");
             break;
         }
@@ -1506,7 +1492,7 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
             if (!rc)
                 h->log(st, NOF_LOG_DEBUG, "facet %d (marker %d): %d strips, %d triangles",
                        (int)w.F->id, (int)w.F->marker, (int)w.F->strip_m, (int)(nout - before));
-            if (!rc && grow((void **)&outfacet, &ofcap, nout, sizeof *outfacet))
+            if (!rc && nof_array_reserve((void **)&outfacet, &ofcap, nout, sizeof *outfacet))
                 rc = h->fail(st, NOF_ENOMEM, "out of memory");
             for (nof_idx q = before; q < nout && !rc; q++)
                 outfacet[q] = fi;
@@ -1523,7 +1509,7 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
                    "triangles, %d interior points", (int)w.F->id, (int)w.F->marker,
                    (int)w.F->sizing_side[0], (int)w.F->sizing_side[1], w.F->hglob,
                    (int)(nout - before), (int)w.nnew);
-        if (!rc && grow((void **)&outfacet, &ofcap, nout, sizeof *outfacet))
+        if (!rc && nof_array_reserve((void **)&outfacet, &ofcap, nout, sizeof *outfacet))
             rc = h->fail(st, NOF_ENOMEM, "out of memory");
         for (nof_idx q = before; q < nout && !rc; q++)
             outfacet[q] = fi;
