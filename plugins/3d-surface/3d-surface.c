@@ -806,8 +806,7 @@ static int strip_cross_points(surf *s, plc_edge *e, const facet *F)
 {
     double a[3]; /* a copy: adding points may move the coordinates */
     memcpy(a, X(s, e->a), sizeof a);
-    int from0 = a[(F->shape.axis + 1) % 3] == F->shape.line0[(F->shape.axis + 1) % 3] &&
-                a[(F->shape.axis + 2) % 3] == F->shape.line0[(F->shape.axis + 2) % 3];
+    int from0 = nof3d_strip_on_line0(&F->shape, a);
     e->off = s->npts;
     for (nof_idx q = 1; q < F->strip_m; q++) {
         double x[3];
@@ -1283,9 +1282,7 @@ static void strips_prepare(surf *s)
         double h = HUGE_VAL;
         for (nof_idx gi = fi; gi < s->nf; gi++) {
             const facet *G = s->f + gi;
-            if (G->strip && G->shape.axis == F->shape.axis &&
-                !memcmp(G->shape.line0, F->shape.line0, sizeof G->shape.line0) &&
-                !memcmp(G->shape.line1, F->shape.line1, sizeof G->shape.line1))
+            if (G->strip && nof3d_strip_same_lines(&G->shape, &F->shape))
                 h = fmin(h, G->strip_s);
         }
         double w = nof3d_strip_width(&F->shape);
@@ -1293,9 +1290,7 @@ static void strips_prepare(surf *s)
         nof_idx nm = !(m >= 1) ? 1 : m > 1e6 ? 1000000 : (nof_idx)m;
         for (nof_idx gi = fi; gi < s->nf; gi++) {
             facet *G = s->f + gi;
-            if (G->strip && G->shape.axis == F->shape.axis &&
-                !memcmp(G->shape.line0, F->shape.line0, sizeof G->shape.line0) &&
-                !memcmp(G->shape.line1, F->shape.line1, sizeof G->shape.line1)) {
+            if (G->strip && nof3d_strip_same_lines(&G->shape, &F->shape)) {
                 G->strip_m = nm;
                 G->strip_w = w / (double)nm;
                 /* along the lines at most the strips' width: the diametral spheres of the

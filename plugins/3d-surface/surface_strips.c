@@ -18,6 +18,17 @@ static int same_line(const nof3d_strip_shape *sh, const double *x, const double 
     return x[c[0]] == line[c[0]] && x[c[1]] == line[c[1]];
 }
 
+int nof3d_strip_same_lines(const nof3d_strip_shape *a, const nof3d_strip_shape *b)
+{
+    return a->axis == b->axis && !memcmp(a->line0, b->line0, sizeof a->line0) &&
+           !memcmp(a->line1, b->line1, sizeof a->line1);
+}
+
+int nof3d_strip_on_line0(const nof3d_strip_shape *sh, const double *x)
+{
+    return same_line(sh, x, sh->line0);
+}
+
 int nof3d_strip_detect(const double *xyz, const nof_idx *vert, nof_idx nv, nof3d_strip_shape *sh)
 {
     if (nv < 4)

@@ -32,6 +32,12 @@ typedef struct nof3d_strip_shape {
  * the facet is not perpendicular to an axis. */
 int nof3d_strip_detect(const double *xyz, const nof_idx *vert, nof_idx nv, nof3d_strip_shape *sh);
 
+/* Do a and b have the same two lines (facets of one shape share their strips)? */
+int nof3d_strip_same_lines(const nof3d_strip_shape *a, const nof3d_strip_shape *b);
+
+/* Is x on line0 (its coordinates other than the axis equal line0's)? */
+int nof3d_strip_on_line0(const nof3d_strip_shape *sh, const double *x);
+
 /* Distance between the two lines. */
 double nof3d_strip_width(const nof3d_strip_shape *sh);
 
