@@ -15,10 +15,28 @@ static int gmsh_type(int shape)
     return t[shape];
 }
 
-static void write_xyz(FILE *f, const nof_mesh *m, nof_idx i, double s)
+/* "%.17g %.17g %.17g" of point i (z = 0 in 2D) */
+static void write_xyz(io_wbuf *w, const nof_mesh *m, nof_idx i, double s)
 {
     const double *x = m->xyz + (size_t)m->dim * i;
-    fprintf(f, "%.17g %.17g %.17g", x[0] * s, x[1] * s, m->dim == 3 ? x[2] * s : 0.0);
+    char *p = io_fmt_g17(io_wbuf_room(w), x[0] * s);
+    *p++ = ' ';
+    w->p = p;
+    p = io_fmt_g17(io_wbuf_room(w), x[1] * s);
+    *p++ = ' ';
+    w->p = p;
+    w->p = io_fmt_g17(io_wbuf_room(w), m->dim == 3 ? x[2] * s : 0.0);
+}
+
+/* " %d" of each vertex of element e, 1-based, then the end of the line */
+static void write_elem_verts(io_wbuf *w, const io_cells *c, int32_t e)
+{
+    for (nof_idx k = c->off[e]; k < c->off[e + 1]; k++) {
+        char *p = io_wbuf_room(w);
+        *p++ = ' ';
+        w->p = io_fmt_int(p, (long long)c->verts[k] + 1);
+    }
+    io_wbuf_char(w, '\n');
 }
 
 static void write_physical_names(FILE *f, const nof_mesh *m, const io_names *nm)
@@ -36,20 +54,29 @@ static void write_msh22(FILE *f, const nof_mesh *m, const io_cells *c, const io_
     fprintf(f, "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n");
     write_physical_names(f, m, nm);
     fprintf(f, "$Nodes\n%d\n", (int)m->np);
+    io_wbuf w;
+    io_wbuf_init(&w, f);
     for (nof_idx i = 0; i < m->np; i++) {
-        fprintf(f, "%d ", (int)i + 1);
-        write_xyz(f, m, i, s);
-        fputc('\n', f);
+        char *p = io_fmt_int(io_wbuf_room(&w), (long long)i + 1);
+        *p++ = ' ';
+        w.p = p;
+        write_xyz(&w, m, i, s);
+        io_wbuf_char(&w, '\n');
     }
+    io_wbuf_flush(&w);
     fprintf(f, "$EndNodes\n$Elements\n%d\n", (int)c->n);
     for (int32_t e = 0; e < c->n; e++) {
-        /* tags: physical, elementary (the same group) */
-        fprintf(f, "%d %d 2 %d %d", (int)e + 1, gmsh_type(c->shape[e]), (int)c->tag[e],
-                (int)c->tag[e]);
-        for (nof_idx k = c->off[e]; k < c->off[e + 1]; k++)
-            fprintf(f, " %d", (int)c->verts[k] + 1);
-        fputc('\n', f);
+        /* "%d %d 2 %d %d": number, type, tags physical and elementary (the same group) */
+        char *p = io_fmt_int(io_wbuf_room(&w), (long long)e + 1);
+        *p++ = ' ';
+        p = io_fmt_int(p, gmsh_type(c->shape[e]));
+        memcpy(p, " 2 ", 3);
+        p = io_fmt_int(p + 3, c->tag[e]);
+        *p++ = ' ';
+        w.p = io_fmt_int(p, c->tag[e]);
+        write_elem_verts(&w, c, e);
     }
+    io_wbuf_flush(&w);
     fprintf(f, "$EndElements\n");
 }
 
@@ -119,12 +146,18 @@ static int write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_n
     fprintf(f, "$Nodes\n%d %d %d %d\n", m->np ? 1 : 0, (int)m->np, m->np ? 1 : 0, (int)m->np);
     if (m->np) {
         fprintf(f, "%d %d 0 %d\n", d, node_ent, (int)m->np);
-        for (nof_idx i = 0; i < m->np; i++)
-            fprintf(f, "%d\n", (int)i + 1);
+        io_wbuf w;
+        io_wbuf_init(&w, f);
         for (nof_idx i = 0; i < m->np; i++) {
-            write_xyz(f, m, i, s);
-            fputc('\n', f);
+            char *p = io_fmt_int(io_wbuf_room(&w), (long long)i + 1);
+            *p++ = '\n';
+            w.p = p;
         }
+        for (nof_idx i = 0; i < m->np; i++) {
+            write_xyz(&w, m, i, s);
+            io_wbuf_char(&w, '\n');
+        }
+        io_wbuf_flush(&w);
     }
     fprintf(f, "$EndNodes\n");
     int nblocks = 0;
@@ -139,13 +172,13 @@ static int write_msh41(FILE *f, const nof_mesh *m, const io_cells *c, const io_n
         int32_t tag = g < nm->nbnd ? nm->bnd_marker[g] : nm->reg_id[g - nm->nbnd];
         fprintf(f, "%d %d %d %d\n", g < nm->nbnd ? d - 1 : d, (int)tag, gmsh_type(ord[i].shape),
                 (int)(j - i));
+        io_wbuf w;
+        io_wbuf_init(&w, f);
         for (int32_t k = i; k < j; k++) {
-            int32_t e = ord[k].e;
-            fprintf(f, "%d", (int)k + 1);
-            for (nof_idx q = c->off[e]; q < c->off[e + 1]; q++)
-                fprintf(f, " %d", (int)c->verts[q] + 1);
-            fputc('\n', f);
+            w.p = io_fmt_int(io_wbuf_room(&w), (long long)k + 1);
+            write_elem_verts(&w, c, ord[k].e);
         }
+        io_wbuf_flush(&w);
         i = j;
     }
     fprintf(f, "$EndElements\n");

@@ -37,6 +37,30 @@ int io_end_of_line(io_lines *L, nof_error *err); /* error when tokens are left *
 /* "FILE:LINE: ..." for the current line (returns code). */
 int io_fail(io_lines *L, nof_error *err, int code, const char *fmt, ...) NOF_PRINTF(4, 5);
 
+/* ---- number formatting for the writers (io_format.c) ---- */
+/* Each writes the bytes snprintf would for "%lld", "%.17g" and "%.3f" at p (no NUL) and
+ * returns the end; room for IO_WBUF_ROOM bytes is enough (%.3f of 1e308 has 313). */
+char *io_fmt_int(char *p, long long v);
+char *io_fmt_g17(char *p, double x);
+char *io_fmt_f3(char *p, double x);
+/* A writer's buffer in front of a FILE: io_wbuf_room() gives IO_WBUF_ROOM free bytes
+ * (any one number of the formats above fits), the caller advances w->p.  Errors show up
+ * in ferror(f) as with fprintf. */
+enum { IO_WBUF_ROOM = 512 };
+typedef struct io_wbuf {
+    FILE *f;
+    char *p;
+    char buf[1 << 16];
+} io_wbuf;
+void io_wbuf_init(io_wbuf *w, FILE *f);
+char *io_wbuf_flush(io_wbuf *w); /* writes the buffered bytes; returns w->p */
+void io_wbuf_str(io_wbuf *w, const char *s);
+static inline char *io_wbuf_room(io_wbuf *w)
+{
+    return w->p + IO_WBUF_ROOM <= w->buf + sizeof w->buf ? w->p : io_wbuf_flush(w);
+}
+static inline void io_wbuf_char(io_wbuf *w, char c) { *io_wbuf_room(w) = c, w->p++; }
+
 /* ---- two threads for the large inputs (io_parallel.c) ---- */
 /* Below this many vertices a second thread costs more than it saves. */
 #define IO_PARALLEL_MIN 50000

@@ -27,9 +27,13 @@ typedef struct view {
     double x0, y0, x1, y1, k;
 } view;
 
-static void pt(FILE *f, const view *v, const double *x)
+/* "%.3f,%.3f" of the point in picture coordinates */
+static void pt(io_wbuf *w, const view *v, const double *x)
 {
-    fprintf(f, "%.3f,%.3f", (x[0] - v->x0) * v->k, (v->y1 - x[1]) * v->k);
+    char *p = io_fmt_f3(io_wbuf_room(w), (x[0] - v->x0) * v->k);
+    *p++ = ',';
+    w->p = p;
+    w->p = io_fmt_f3(io_wbuf_room(w), (v->y1 - x[1]) * v->k);
 }
 
 static int visible(const nof_mesh *m, const view *v, const nof_idx *vs, int n)
@@ -79,12 +83,15 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
         io_cells_free(&c);
         return rc;
     }
-    if ((rc = io_out_open(&out, path, err))) {
+    io_wbuf *w = malloc(sizeof *w);
+    if (!w || (rc = io_out_open(&out, path, err))) {
+        free(w);
         io_names_free(&nm);
         io_cells_free(&c);
-        return rc;
+        return w ? rc : nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
     }
     FILE *f = out.f;
+    io_wbuf_init(w, f);
     int legend_h = 16 * (nm.nreg + 1);
     fprintf(f,
             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -103,14 +110,15 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
             if (c.tag[e] != nm.reg_id[r] ||
                 !visible(m, &v, c.verts + c.off[e], (int)(c.off[e + 1] - c.off[e])))
                 continue;
-            fprintf(f, "<polygon points=\"");
+            io_wbuf_str(w, "<polygon points=\"");
             for (nof_idx k = c.off[e]; k < c.off[e + 1]; k++) {
                 if (k > c.off[e])
-                    fputc(' ', f);
-                pt(f, &v, m->xyz + 2 * (size_t)c.verts[k]);
+                    io_wbuf_char(w, ' ');
+                pt(w, &v, m->xyz + 2 * (size_t)c.verts[k]);
             }
-            fprintf(f, "\"/>\n");
+            io_wbuf_str(w, "\"/>\n");
         }
+        io_wbuf_flush(w);
         fprintf(f, "</g>\n");
     }
     for (int32_t b = 0; b < nm.nbnd; b++) {
@@ -125,12 +133,13 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
         for (int32_t e = 0; e < c.nbnd; e++) {
             if (c.tag[e] != nm.bnd_marker[b] || !visible(m, &v, c.verts + c.off[e], 2))
                 continue;
-            fprintf(f, "<polyline points=\"");
-            pt(f, &v, m->xyz + 2 * (size_t)c.verts[c.off[e]]);
-            fputc(' ', f);
-            pt(f, &v, m->xyz + 2 * (size_t)c.verts[c.off[e] + 1]);
-            fprintf(f, "\"/>\n");
+            io_wbuf_str(w, "<polyline points=\"");
+            pt(w, &v, m->xyz + 2 * (size_t)c.verts[c.off[e]]);
+            io_wbuf_char(w, ' ');
+            pt(w, &v, m->xyz + 2 * (size_t)c.verts[c.off[e] + 1]);
+            io_wbuf_str(w, "\"/>\n");
         }
+        io_wbuf_flush(w);
         fprintf(f, "</g>\n");
     }
     fprintf(f, "</svg>\n");
@@ -146,6 +155,7 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
                 ri && ri->material[0] ? ")" : "");
     }
     fprintf(f, "</svg>\n");
+    free(w);
     io_names_free(&nm);
     io_cells_free(&c);
     return io_out_commit(&out, 1, err);

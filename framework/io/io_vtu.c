@@ -29,8 +29,14 @@ static int vtk_type(int shape)
 static void int_array(FILE *f, const char *name, const char *type, int32_t n, const int32_t *v)
 {
     fprintf(f, "<DataArray type=\"%s\" Name=\"%s\" format=\"ascii\">\n", type, name);
-    for (int32_t i = 0; i < n; i++)
-        fprintf(f, "%d%c", (int)v[i], (i % 16 == 15 || i == n - 1) ? '\n' : ' ');
+    io_wbuf w;
+    io_wbuf_init(&w, f);
+    for (int32_t i = 0; i < n; i++) {
+        char *p = io_fmt_int(io_wbuf_room(&w), v[i]);
+        *p++ = (i % 16 == 15 || i == n - 1) ? '\n' : ' ';
+        w.p = p;
+    }
+    io_wbuf_flush(&w);
     fprintf(f, "</DataArray>\n");
 }
 
@@ -52,10 +58,17 @@ static void write_vtu(FILE *f, const nof_mesh *m, const io_cells *c, const io_na
             (int)c->n);
     fprintf(f, "<Points>\n<DataArray type=\"Float64\" Name=\"Points\" "
                "NumberOfComponents=\"3\" format=\"ascii\">\n");
-    for (nof_idx i = 0; i < m->np; i++) {
+    io_wbuf w;
+    io_wbuf_init(&w, f);
+    for (nof_idx i = 0; i < m->np; i++) { /* "%.17g %.17g %.17g\n" */
         const double *x = m->xyz + (size_t)m->dim * i;
-        fprintf(f, "%.17g %.17g %.17g\n", x[0] * s, x[1] * s, m->dim == 3 ? x[2] * s : 0.0);
+        for (int k = 0; k < 3; k++) {
+            char *p = io_fmt_g17(io_wbuf_room(&w), k < m->dim ? x[k] * s : 0.0);
+            *p++ = k < 2 ? ' ' : '\n';
+            w.p = p;
+        }
     }
+    io_wbuf_flush(&w);
     fprintf(f, "</DataArray>\n</Points>\n<Cells>\n");
     int_array(f, "connectivity", "Int32", c->off[c->n], c->verts);
     int_array(f, "offsets", "Int32", c->n, c->off + 1);
