@@ -20,11 +20,16 @@
  *
  * The anisotropic layers of normal offsetting (triangles whose three points all carry a
  * layer and whose longest edge exceeds layer_anisotropy times the shortest) are held to
- * the global maxangle only, not to the region's or material's, and edges between layer
- * points are exempt from the degree criterion, unless refine_layers is set: their long thin triangles are what the layers are for,
- * and a Voronoi centre inside a layer would split its front edges.  DEVSIM computes couplings from unsigned
- * circumcentre distances, so obtuse triangles hurt there: material_maxangle caps maxangle
- * per material (e.g. "Silicon=90"), and the report counts obtuse triangles per region.
+ * the global maxangle, capped per material by layer_maxangle, not to the region's sizing
+ * or material_maxangle, and edges between layer points are exempt from the degree
+ * criterion, unless refine_layers is set: their long thin triangles are what the layers
+ * are for.  A layer triangle over its cap gets the Voronoi centre like any other; inside a
+ * layer that centre encroaches the front edges around it, which are then split at its
+ * projection (the new points stay on their layer lines and the split travels through the
+ * stack, Fig. 3.10) instead of a point between the lines.  DEVSIM computes couplings from
+ * unsigned circumcentre distances, so obtuse triangles hurt there: material_maxangle caps
+ * maxangle per material (e.g. "Silicon=100"), and the report counts obtuse triangles per
+ * region (in the layers, at input corners) and the first layer's anisotropy.
  */
 #include <math.h>
 #include <stdio.h>
@@ -35,8 +40,8 @@
 
 #include "../2d-bmcdt/bmcdt_engine.h"
 
-enum { P_MAX_DEGREE, P_MATERIAL_MAXANGLE, P_REFINE_LAYERS, P_LAYER_ANISOTROPY, P_MAX_ITERATIONS,
-       P_MAX_POINTS, P_MARGIN };
+enum { P_MAX_DEGREE, P_MATERIAL_MAXANGLE, P_LAYER_MAXANGLE, P_REFINE_LAYERS, P_LAYER_ANISOTROPY,
+       P_MAX_ITERATIONS, P_MAX_POINTS, P_MARGIN };
 
 static const nof_param_decl refine_params[] = {
     [P_MAX_DEGREE] = {"max_degree", NOF_PT_INT, "", .def = 10, .min = 6, .max = 1000,
@@ -47,12 +52,17 @@ static const nof_param_decl refine_params[] = {
                                     "PolySilicon=120\" (DEVSIM: no obtuse triangles in "
                                     "silicon); a region keeps its sizing maxangle when that "
                                     "is lower"},
+    [P_LAYER_MAXANGLE] = {"layer_maxangle", NOF_PT_STRING, "deg", .def_str = "",
+                          .doc = "caps of maxangle per material inside the anisotropic layers, "
+                                 "e.g. \"Silicon=100\"; a material without one holds its "
+                                 "layer triangles to the global maxangle only"},
     [P_REFINE_LAYERS] = {"refine_layers", NOF_PT_BOOL, "", .def = 0,
                          .doc = "apply the angle and degree criteria inside the anisotropic "
                                 "layers too (destroys their anisotropy)"},
     [P_LAYER_ANISOTROPY] = {"layer_anisotropy", NOF_PT_REAL, "", .def = 4, .min = 1, .max = 1e12,
                             .doc = "a layer triangle counts as anisotropic (held to the global "
-                                   "maxangle only, not the region's or material's) when its "
+                                   "maxangle and layer_maxangle only, not the region's or "
+                                   "material_maxangle) when its "
                                    "longest edge exceeds this multiple of its shortest; "
                                    "near-isotropic layer triangles (corner fans, the last "
                                    "layers) are refined like the rest"},
@@ -78,6 +88,7 @@ typedef struct region_limits {
     double maxedge2;   /* um^2: squared maxedgelength (HUGE_VAL: none) */
     double maxangle;   /* degrees */
     double cos_max;    /* cos(maxangle) */
+    double layer_maxangle, layer_cos_max; /* the same for its anisotropic layer triangles */
 } region_limits;
 
 typedef struct refine {
@@ -109,8 +120,9 @@ static const region_limits *limits_of(const refine *r, int32_t label)
     return &r->fallback;
 }
 
-/* Caps from "Material=deg, ...": the cap for `material`, or HUGE_VAL. */
-static int material_cap(refine *r, const char *spec, const char *material, double *cap)
+/* Caps from "Material=deg, ..." (parameter `param`): the cap for `material`, or HUGE_VAL. */
+static int material_cap(refine *r, const char *param, const char *spec, const char *material,
+                        double *cap)
 {
     *cap = HUGE_VAL;
     const char *p = spec;
@@ -126,13 +138,13 @@ static int material_cap(refine *r, const char *spec, const char *material, doubl
         while (*p == ' ')
             p++;
         if (*p != '=' || len == 0)
-            return r->h->fail(r->st, NOF_EINVAL, "2d-refine: material_maxangle: expected "
-                              "MATERIAL=DEGREES near \"%s\"", name);
+            return r->h->fail(r->st, NOF_EINVAL, "2d-refine: %s: expected "
+                              "MATERIAL=DEGREES near \"%s\"", param, name);
         char *end;
         double v = strtod(p + 1, &end);
         if (end == p + 1 || !(v >= 60 && v < 180))
-            return r->h->fail(r->st, NOF_EINVAL, "2d-refine: material_maxangle: the angle for "
-                              "%.*s must be a number in [60, 180) degrees", (int)len, name);
+            return r->h->fail(r->st, NOF_EINVAL, "2d-refine: %s: the angle for "
+                              "%.*s must be a number in [60, 180) degrees", param, (int)len, name);
         p = end;
         if (material && strlen(material) == len && strncmp(material, name, len) == 0 && v < *cap)
             *cap = v;
@@ -140,17 +152,23 @@ static int material_cap(refine *r, const char *spec, const char *material, doubl
     return 0;
 }
 
-static void set_angle(region_limits *l, double maxangle)
+static void set_angles(region_limits *l, double maxangle, double layer_maxangle)
 {
     l->maxangle = maxangle;
     l->cos_max = cos(maxangle * M_PI / 180);
+    l->layer_maxangle = layer_maxangle;
+    l->layer_cos_max = cos(layer_maxangle * M_PI / 180);
 }
 
 static int load_limits(refine *r)
 {
-    const char *spec = r->h->param_str(r->st, P_MATERIAL_MAXANGLE);
-    double cap;
-    int rc = material_cap(r, spec, NULL, &cap); /* validates the syntax once */
+    const char *spec = r->h->param_str(r->st, P_MATERIAL_MAXANGLE),
+               *layer_spec = r->h->param_str(r->st, P_LAYER_MAXANGLE);
+    double cap, layer_cap;
+    /* validates the syntax once */
+    int rc = material_cap(r, "material_maxangle", spec, NULL, &cap);
+    if (rc == 0)
+        rc = material_cap(r, "layer_maxangle", layer_spec, NULL, &layer_cap);
     if (rc)
         return rc;
     nof_global_sizing gs;
@@ -159,7 +177,7 @@ static int load_limits(refine *r)
     r->fallback.id = NOF_NONE;
     r->fallback.name = "unnamed";
     r->fallback.maxedge2 = HUGE_VAL;
-    set_angle(&r->fallback, gs.maxangle);
+    set_angles(&r->fallback, gs.maxangle, gs.maxangle);
     r->nreg = r->m->nregions;
     r->reg = calloc((size_t)r->nreg + 1, sizeof *r->reg);
     if (!r->reg)
@@ -170,19 +188,21 @@ static int load_limits(refine *r)
         nof_region_sizing rs;
         if ((rc = r->h->sizing_region(r->st, ri->id, &rs)))
             return r->h->fail(r->st, rc, "2d-refine: no sizing for region %s", ri->name);
-        if ((rc = material_cap(r, spec, ri->material, &cap)))
+        if ((rc = material_cap(r, "material_maxangle", spec, ri->material, &cap)) ||
+            (rc = material_cap(r, "layer_maxangle", layer_spec, ri->material, &layer_cap)))
             return rc;
         region_limits *l = &r->reg[i];
         l->id = ri->id;
         l->name = ri->name;
         l->maxedge2 = isfinite(rs.maxedgelength) ? rs.maxedgelength * rs.maxedgelength : HUGE_VAL;
-        set_angle(l, fmin(rs.maxangle, cap));
-        if (l->maxangle < 120) {
+        set_angles(l, fmin(rs.maxangle, cap), fmin(gs.maxangle, layer_cap));
+        const double lowest = fmin(l->maxangle, l->layer_maxangle);
+        if (lowest < 120) {
             r->bounded = 1;
             r->h->log(r->st, NOF_LOG_WARN,
                       "2d-refine: region %s: maxangle %g < 120 degrees is not guaranteed to "
                       "terminate; the refinement stops after max_iterations = %lld",
-                      l->name, l->maxangle, (long long)r->max_iterations);
+                      l->name, lowest, (long long)r->max_iterations);
         }
     }
     return 0;
@@ -200,9 +220,9 @@ static int in_layers(const refine *r, nof_idx v)
     return bmcdt_engine_vertex_layer(&r->e, v) != NOF_LAYER_NONE;
 }
 
-/* 1 when triangle v (squared edge lengths l) is an anisotropic layer triangle, exempt
- * from the angle criterion. */
-static int exempt(const refine *r, const nof_idx v[3], const double l[3])
+/* 1 when triangle v (squared edge lengths l) is an anisotropic layer triangle, held to
+ * the layer limits. */
+static int anisotropic_layer(const refine *r, const nof_idx v[3], const double l[3])
 {
     if (r->refine_layers || !in_layers(r, v[0]) || !in_layers(r, v[1]) || !in_layers(r, v[2]))
         return 0;
@@ -211,17 +231,18 @@ static int exempt(const refine *r, const nof_idx v[3], const double l[3])
 }
 
 /* 1 when the angle at p[j] (opposite edge j, squared lengths l) exceeds the maxangle of
- * lim; anisotropic layer triangles are held to the global maxangle only. */
+ * lim; anisotropic layer triangles are held to its layer_maxangle. */
 static int angle_exceeds(const refine *r, const region_limits *lim, const nof_idx v[3],
                          const double *const p[3], const double l[3], int j)
 {
     const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-    if (exempt(r, v, l))
-        lim = &r->fallback;
-    if (lim->maxangle == 90) /* exact: p[j] strictly inside the diametral circle */
+    const int layer = anisotropic_layer(r, v, l);
+    const double maxangle = layer ? lim->layer_maxangle : lim->maxangle,
+                 cos_max = layer ? lim->layer_cos_max : lim->cos_max;
+    if (maxangle == 90) /* exact: p[j] strictly inside the diametral circle */
         return r->h->pred->in_diametral(2, p[j1], p[j2], p[j]) > 0;
     const double c = (l[j1] + l[j2] - l[j]) / (2 * sqrt(l[j1] * l[j2]));
-    return c < lim->cos_max - 1e-12;
+    return c < cos_max - 1e-12;
 }
 
 /* The edge of triangle t to destroy (half-edge), or NOF_NONE; *why says which criterion. */
@@ -514,9 +535,39 @@ static int64_t degree_sweep(refine *r)
 /* ---- the report ---- */
 
 typedef struct region_stats {
-    int64_t triangles, obtuse, obtuse_layers, too_long, too_obtuse;
+    int64_t triangles, obtuse, obtuse_layers, obtuse_at_corners, too_long, too_obtuse;
     double max_angle, max_angle_off_corners;
+    double *first_layer_aspect; /* of the triangles on a layer-0 front edge */
+    size_t n_first, cap_first;
 } region_stats;
+
+static int compare_doubles(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Median of v (n > 0), which it sorts. */
+static double median(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, compare_doubles);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* Appends x to s's first-layer aspect ratios; 0 or NOF_ENOMEM. */
+static int add_first_layer_aspect(region_stats *s, double x)
+{
+    if (s->n_first == s->cap_first) {
+        size_t c = s->cap_first ? 2 * s->cap_first : 256;
+        double *v = realloc(s->first_layer_aspect, c * sizeof *v);
+        if (!v)
+            return NOF_ENOMEM;
+        s->first_layer_aspect = v;
+        s->cap_first = c;
+    }
+    s->first_layer_aspect[s->n_first++] = x;
+    return 0;
+}
 
 /* The angle (degrees) opposite edge j, the longest, of squared edge lengths l. */
 static double largest_angle(const double l[3], int j)
@@ -526,12 +577,18 @@ static double largest_angle(const double l[3], int j)
     return acos(fmax(-1.0, fmin(1.0, c))) * 180 / M_PI;
 }
 
-static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
+/* 1 when kernel vertex v is a point of the input geometry (a corner). */
+static int is_input(const nof_mesh *m_in, nof_idx v)
+{
+    return v >= 0 && v < m_in->np && (m_in->pflags[v] & NOF_PF_INPUT);
+}
+
+static int report(refine *r, const nof_mesh *m_in, nof_idx np_before)
 {
     const nof_dt2_api *k = r->k;
     region_stats *rs = calloc((size_t)r->nreg + 1, sizeof *rs);
     if (!rs)
-        return;
+        return r->h->fail(r->st, NOF_ENOMEM, "2d-refine: out of memory");
     for (nof_idx t = 0; t < k->ntriangles(r->e.dt); t++) {
         if (k->is_infinite(r->e.dt, t) || k->tri_label(r->e.dt, t) == NOF_NONE)
             continue;
@@ -540,13 +597,22 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
         nof_idx v[3];
         const double *p[3];
         double l[3];
-        int layered = 1, corner = 0, jmax = 0;
+        int layered = 1, corner = 0, jmax = 0, first_layer = 0;
         for (int i = 0; i < 3; i++) {
             v[i] = k->tri_vertex(r->e.dt, t, i);
             p[i] = k->vertex_xy(r->e.dt, v[i]);
             layered &= in_layers(r, v[i]);
-            corner |= v[i] < m_in->np && (m_in->pflags[v[i]] & NOF_PF_INPUT);
+            corner |= is_input(m_in, v[i]);
         }
+        /* a first-layer triangle joins layer 1 to the front it grew from (whose points
+         * carry layer 0, or none when they are geometry points) */
+        int on_layer1 = 0, below = 0;
+        for (int i = 0; i < 3; i++) {
+            const int32_t lv = bmcdt_engine_vertex_layer(&r->e, v[i]);
+            on_layer1 += lv == 1;
+            below += lv == 0 || lv == NOF_LAYER_NONE;
+        }
+        first_layer = on_layer1 && below && on_layer1 + below == 3;
         for (int j = 0; j < 3; j++) {
             l[j] = dist2(p[(j + 1) % 3], p[(j + 2) % 3]);
             if (l[j] > l[jmax])
@@ -556,6 +622,14 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
         const int obtuse = r->h->pred->in_diametral(2, p[(jmax + 1) % 3], p[(jmax + 2) % 3], p[jmax]) > 0;
         s->obtuse += obtuse;
         s->obtuse_layers += obtuse && layered;
+        s->obtuse_at_corners += obtuse && is_input(m_in, v[jmax]);
+        if (first_layer) {
+            /* aspect ratio: the longest edge over the height on it */
+            const double cross = fabs((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) -
+                                      (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
+            if (cross > 0 && add_first_layer_aspect(s, l[jmax] / cross))
+                goto out_of_memory;
+        }
         const double a = largest_angle(l, jmax);
         s->max_angle = fmax(s->max_angle, a);
         if (!corner)
@@ -576,16 +650,25 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
         r->h->report(r->st, key, (double)s->obtuse);
         snprintf(key, sizeof key, "obtuse_in_layers.%s", name);
         r->h->report(r->st, key, (double)s->obtuse_layers);
+        snprintf(key, sizeof key, "obtuse_at_input_corners.%s", name);
+        r->h->report(r->st, key, (double)s->obtuse_at_corners);
+        const double aspect = s->n_first ? median(s->first_layer_aspect, s->n_first) : 0;
+        if (s->n_first) {
+            snprintf(key, sizeof key, "first_layer_aspect_median.%s", name);
+            r->h->report(r->st, key, aspect);
+        }
         snprintf(key, sizeof key, "max_angle.%s", name);
         r->h->report(r->st, key, s->max_angle);
         snprintf(key, sizeof key, "max_angle_off_input_corners.%s", name);
         r->h->report(r->st, key, s->max_angle_off_corners);
+        const region_limits *lim = i < r->nreg ? &r->reg[i] : &r->fallback;
         r->h->log(r->st, NOF_LOG_INFO,
-                  "2d-refine: region %s: %lld triangles, %lld obtuse (%lld in layers), "
-                  "largest angle %.2f (%.2f away from input corners), maxangle %g",
+                  "2d-refine: region %s: %lld triangles, %lld obtuse (%lld in layers, %lld at "
+                  "input corners), largest angle %.2f (%.2f away from input corners), maxangle "
+                  "%g (%g in the layers), first-layer aspect ratio median %.3g (%zu triangles)",
                   name, (long long)s->triangles, (long long)s->obtuse, (long long)s->obtuse_layers,
-                  s->max_angle, s->max_angle_off_corners,
-                  i < r->nreg ? r->reg[i].maxangle : r->fallback.maxangle);
+                  (long long)s->obtuse_at_corners, s->max_angle, s->max_angle_off_corners,
+                  lim->maxangle, lim->layer_maxangle, aspect, s->n_first);
     }
     int64_t high_degree = 0;
     int32_t *bound = star_sizes(r);
@@ -596,7 +679,16 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
             high_degree++;
     }
     free(bound);
+    for (int32_t i = 0; i <= r->nreg; i++)
+        free(rs[i].first_layer_aspect);
     free(rs);
+    nof_idx fronts = 0, kept = 0;
+    bmcdt_engine_front_kept(&r->e, m_in, &fronts, &kept);
+    if (fronts) {
+        r->h->report(r->st, "front_edges_kept_fraction", (double)kept / (double)fronts);
+        r->h->log(r->st, NOF_LOG_INFO, "2d-refine: %d of %d front edges kept (%.3f)", (int)kept,
+                  (int)fronts, (double)kept / (double)fronts);
+    }
     const nof_idx added = k->nvertices(r->e.dt) - np_before;
     r->h->report(r->st, "points_added", added);
     r->h->report(r->st, "voronoi_points", (double)r->voronoi);
@@ -623,6 +715,13 @@ static void report(refine *r, const nof_mesh *m_in, nof_idx np_before)
               "2d-refine: %d points added (%lld Voronoi centres, %lld encroachment splits), "
               "%lld rejected", (int)added, (long long)r->voronoi, (long long)r->splits,
               (long long)r->rejected);
+    return 0;
+
+out_of_memory:
+    for (int32_t i = 0; i <= r->nreg; i++)
+        free(rs[i].first_layer_aspect);
+    free(rs);
+    return r->h->fail(r->st, NOF_ENOMEM, "2d-refine: out of memory");
 }
 
 static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
@@ -688,8 +787,10 @@ static int refine_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     }
     t[2] = h->wtime();
     if (rc == 0) {
-        report(&r, m, np_before);
+        rc = report(&r, m, np_before);
         t[3] = h->wtime();
+    }
+    if (rc == 0) {
         const bmcdt_counts *c = &r.e.counts;
         if (c->unsplittable)
             h->log(st, NOF_LOG_WARN, "2d-refine: %d locked edges violate the BMCD but could not "

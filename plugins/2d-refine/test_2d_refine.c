@@ -93,6 +93,129 @@ static void test_layers_survive(void **state)
     nof_mesh_free(m);
 }
 
+/* Largest angle over the anisotropic layer triangles (three layer points, longest edge
+ * over 4 times the shortest: 2d-refine's default layer_anisotropy). */
+static double largest_layer_angle(const nof_mesh *m)
+{
+    double best = 0;
+    for (nof_idx t = 0; t < m->ne; t++) {
+        const nof_idx *v = m->elem + 3 * t;
+        if (m->layer[v[0]] == NOF_LAYER_NONE || m->layer[v[1]] == NOF_LAYER_NONE ||
+            m->layer[v[2]] == NOF_LAYER_NONE)
+            continue;
+        double l[3], a = 0;
+        for (int i = 0; i < 3; i++) {
+            const double *p = m->xyz + 2 * v[(i + 1) % 3], *q = m->xyz + 2 * v[(i + 2) % 3];
+            l[i] = hypot(q[0] - p[0], q[1] - p[1]);
+        }
+        if (fmax(l[0], fmax(l[1], l[2])) <= 4 * fmin(l[0], fmin(l[1], l[2])))
+            continue;
+        for (int i = 0; i < 3; i++) {
+            const double b = l[(i + 1) % 3], c = l[(i + 2) % 3];
+            a = fmax(a, acos(fmax(-1.0, fmin(1.0, (b * b + c * c - l[i] * l[i]) / (2 * b * c)))));
+        }
+        best = fmax(best, a * 180 / M_PI);
+    }
+    return best;
+}
+
+/* support_layered_box with layer k pulled towards x = 1/2 by the factor 1 - c k: the
+ * layers fan like those on the inside of a bend, their quads are trapezoids whose legs
+ * lean more the farther they are from the middle. */
+static nof_mesh *fanned_box(int nx, int K, double h, double c)
+{
+    nof_mesh *m = support_layered_box(nx, K, 1.0, 0.4, h, 1.0, 0.0, 7);
+    for (nof_idx i = 0; i < m->np; i++)
+        if (m->layer[i] > 0)
+            m->xyz[2 * i] = 0.5 + (m->xyz[2 * i] - 0.5) * (1 - c * m->layer[i]);
+    return m;
+}
+
+/* Fanned anisotropic layers (aspect 10): held to the global maxangle their trapezoids keep
+ * angles above 100 degrees; with layer_maxangle Silicon=100 none is left above it and the
+ * mesh stays a BMCDT.  The report has the first layer's aspect ratio and the front edges
+ * kept. */
+static void test_layer_maxangle(void **state)
+{
+    (void)state;
+    const char *sizing = "{\"global\": {\"maxangle\": 150}}";
+    nof_mesh *m = fanned_box(8, 4, 0.0125, 0.01);
+    assert_int_equal(refine(m, "{\"material_maxangle\": \"Silicon=100\"}", sizing, NULL, NULL), 0);
+    assert_true(largest_layer_angle(m) > 105);
+    nof_mesh_free(m);
+
+    m = fanned_box(8, 4, 0.0125, 0.01);
+    double left = -1, aspect = 0, kept = 0;
+    assert_int_equal(refine(m, "{\"material_maxangle\": \"Silicon=100\", "
+                               "\"layer_maxangle\": \"Silicon=100\"}",
+                            sizing, "unrefined_obtuse_triangles", &left), 0);
+    assert_true(left == 0);
+    assert_true(largest_layer_angle(m) <= 100 + 1e-9);
+    assert_true(largest_isotropic_angle(m) <= 100 + 1e-9);
+    assert_true(support_is_bmcdt(m, NULL, NULL, NULL));
+    nof_mesh_free(m);
+
+    m = support_layered_box(8, 5, 1.0, 0.4, 0.0125, 1.2, 0.0, 7);
+    assert_int_equal(refine(m, NULL, sizing, "first_layer_aspect_median.silicon", &aspect), 0);
+    assert_true(aspect > 9 && aspect < 11); /* 0.125 / 0.0125 */
+    nof_mesh_free(m);
+    m = support_layered_box(8, 5, 1.0, 0.4, 0.0125, 1.2, 0.0, 7);
+    assert_int_equal(refine(m, NULL, sizing, "front_edges_kept_fraction", &kept), 0);
+    assert_true(kept > 0.5 && kept <= 1);
+    nof_mesh_free(m);
+}
+
+/* maxangle 90 in silicon, layers included, decided exactly (no point strictly inside the
+ * diametral circle of its triangle's longest edge).  Where the Voronoi refinement gets
+ * there (axis-aligned boxes with one interior point that makes obtuse triangles: at 100
+ * degrees some survive) the independent checker counts no obtuse triangle; where it does
+ * not (it need not terminate below 120 degrees) it stops at the iteration bound and
+ * reports every obtuse triangle left as unrefined. */
+static void test_no_obtuse_at_90(void **state)
+{
+    (void)state;
+    const char *at90 = "{\"material_maxangle\": \"Silicon=90\", \"layer_maxangle\": \"Silicon=90\"}";
+    const char *sizing = "{\"global\": {\"maxangle\": 150}}";
+    const struct { int nx, K; double H, h, x, y; } box[] = {
+        {4, 0, 1.0, 0.1, 0.3, 0.3}, {4, 2, 1.0, 0.125, 0.37, 0.61}, {2, 0, 1.0, 0.1, 0.5, 0.25},
+    };
+    for (size_t i = 0; i < sizeof box / sizeof *box; i++)
+        for (int cap = 0; cap < 2; cap++) {
+            nof_mesh *m = support_layered_box(box[i].nx, box[i].K, 1.0, box[i].H, box[i].h, 1.0,
+                                              0.0, 11);
+            double x[2] = {box[i].x, box[i].y};
+            nof_mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, 0, NULL);
+            int64_t obtuse = -1;
+            double left = -1;
+            assert_int_equal(refine(m, cap ? at90 : "{\"material_maxangle\": \"Silicon=100\"}",
+                                    sizing, "unrefined_obtuse_triangles", &left), 0);
+            assert_true(left == 0);
+            assert_true(support_is_bmcdt(m, &obtuse, NULL, NULL));
+            if (cap)
+                assert_int_equal(obtuse, 0);
+            else if (i == 0)
+                assert_true(obtuse > 0); /* the box needs 90 degrees */
+            nof_mesh_free(m);
+        }
+    nof_mesh *m = support_layered_box(4, 3, 1.0, 0.6, 0.05, 1.5, 0.0, 11);
+    double x[2] = {0.37, 0.5}, left = -1, stopped = 0;
+    nof_mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, 0, NULL);
+    nof_error err = {0};
+    nof_stage *st = nof_stage_create(nof_plugin_entry(), "{\"material_maxangle\": \"Silicon=90\", "
+                                     "\"layer_maxangle\": \"Silicon=90\", \"max_iterations\": 300}",
+                                     sizing, m, &err);
+    assert_non_null(st);
+    assert_int_equal(nof_plugin_entry()->run(nof_host_get(), st, m), 0);
+    left = nof_stage_figure(st, "unrefined_obtuse_triangles");
+    stopped = nof_stage_figure(st, "stopped_by_iteration_bound");
+    nof_stage_destroy(st);
+    int64_t obtuse = -1;
+    assert_true(support_is_bmcdt(m, &obtuse, NULL, NULL));
+    assert_true(stopped == 1);
+    assert_true(obtuse > 0 && left == (double)obtuse);
+    nof_mesh_free(m);
+}
+
 /* A wheel: one centre joined to 40 rim points has 40 edges; max_degree brings it down. */
 static void test_degree(void **state)
 {
@@ -152,13 +275,14 @@ static void test_bad_material_spec(void **state)
 {
     (void)state;
     const char *bad[] = {"Silicon", "Silicon=", "Silicon=30", "=90", "Silicon=90,Oxide"};
-    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+    const char *param[] = {"material_maxangle", "layer_maxangle"};
+    for (size_t i = 0; i < 2 * sizeof bad / sizeof *bad; i++) {
         nof_mesh *m = support_layered_box(2, 0, 1.0, 1.0, 0.1, 1.0, 0.0, 5);
         char params[128], msg[512];
-        snprintf(params, sizeof params, "{\"material_maxangle\": \"%s\"}", bad[i]);
+        snprintf(params, sizeof params, "{\"%s\": \"%s\"}", param[i % 2], bad[i / 2]);
         int rc = support_run(nof_plugin_entry(), params, NULL, m, msg, sizeof msg, NULL, NULL);
         assert_int_equal(rc, NOF_EINVAL);
-        assert_non_null(strstr(msg, "material_maxangle"));
+        assert_non_null(strstr(msg, param[i % 2]));
         nof_mesh_free(m);
     }
 }
@@ -191,7 +315,8 @@ int main(void)
         cmocka_unit_test(test_edge_length_and_angle), cmocka_unit_test(test_layers_survive),
         cmocka_unit_test(test_degree),                cmocka_unit_test(test_iteration_bound),
         cmocka_unit_test(test_point_budget),          cmocka_unit_test(test_bad_material_spec),
-        cmocka_unit_test(test_random),
+        cmocka_unit_test(test_random),                cmocka_unit_test(test_layer_maxangle),
+        cmocka_unit_test(test_no_obtuse_at_90),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
