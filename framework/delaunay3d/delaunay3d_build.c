@@ -294,6 +294,64 @@ int nof_dt3_insert_points(nof_dt3 *dt, const double *xyz, nof_idx n, nof_idx *me
     return rc;
 }
 
+static inline int popcount64(uint64_t x)
+{
+    /* SWAR: without -mpopcnt the builtin is a libgcc call */
+    x -= (x >> 1) & UINT64_C(0x5555555555555555);
+    x = (x & UINT64_C(0x3333333333333333)) + ((x >> 2) & UINT64_C(0x3333333333333333));
+    x = (x + (x >> 4)) & UINT64_C(0x0f0f0f0f0f0f0f0f);
+    return (int)((x * UINT64_C(0x0101010101010101)) >> 56);
+}
+
+/* One half of the export: the bitmap words [w0, w1) of the live finite slots (pass 0), or
+ * the elements of those words' slots (pass 1). */
+typedef struct export_job {
+    const nof_dt3 *dt;
+    nof_mesh *m;
+    uint64_t *live;
+    const nof_idx *before; /* live finite slots before each word */
+    size_t w0, w1;
+    int32_t region;
+    int pass;
+} export_job;
+
+static void *export_half(void *arg)
+{
+    const export_job *j = arg;
+    const nof_dt3 *dt = j->dt;
+    nof_idx t0 = (nof_idx)(64 * j->w0);
+    nof_idx t1 = (size_t)dt->nslots < 64 * j->w1 ? dt->nslots : (nof_idx)(64 * j->w1);
+    if (j->pass == 0) {
+        for (nof_idx t = t0; t < t1; t++)
+            if (!(dt->tflags[t] & DT3_FREE) && !dt3_is_ghost(dt, t))
+                j->live[t >> 6] |= 1ull << (t & 63);
+        return NULL;
+    }
+    nof_mesh *m = j->m;
+    const uint64_t *live = j->live;
+    nof_idx e = t0 < t1 ? j->before[j->w0] : 0;
+    for (nof_idx t = t0; t < t1; t++) {
+        if (!((live[t >> 6] >> (t & 63)) & 1u))
+            continue;
+        const nof_idx *v = DT3_V(dt, t);
+        for (int f = 0; f < 4; f++) {
+            m->elem[4 * (size_t)e + f] = dt->ext[v[f]];
+            nof_idx c = v[4 + f], a = NOF_NONE;
+            if (c != NOF_NONE) {
+                nof_idx u = c >> 2;
+                uint64_t word = live[u >> 6], bit = 1ull << (u & 63);
+                if (word & bit)
+                    a = 4 * (j->before[u >> 6] + (nof_idx)popcount64(word & (bit - 1))) + (c & 3);
+            }
+            m->adj[4 * (size_t)e + f] = a;
+        }
+        m->eregion[e] = j->region >= 0 || !dt->treg ? j->region : dt->treg[t];
+        m->elock[e] = dt->tflags[t] & DT3_LOCKS;
+        e++;
+    }
+    return NULL;
+}
+
 int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
 {
     nof_error_clear(&dt->err);
@@ -318,36 +376,33 @@ int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
         free(before);
         return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory for the mesh");
     }
-    for (nof_idx t = 0; t < dt->nslots; t++)
-        if (!(dt->tflags[t] & DT3_FREE) && !dt3_is_ghost(dt, t))
-            live[t >> 6] |= 1ull << (t & 63);
+    /* fresh arrays filled once, front to back: huge pages halve the cost of the faults */
+    size_t ne_max = (size_t)dt->nfinite;
+    dt3_advise_huge(m->elem, 4 * ne_max * sizeof *m->elem);
+    dt3_advise_huge(m->adj, 4 * ne_max * sizeof *m->adj);
+    dt3_advise_huge(m->eregion, ne_max * sizeof *m->eregion);
+    dt3_advise_huge(m->elock, ne_max * sizeof *m->elock);
+    /* two halves split at a bitmap word: pass 0 marks, pass 1 writes the elements */
+    export_job half[2] = {{dt, m, live, before, 0, nw / 2, region, 0},
+                          {dt, m, live, before, nw / 2, nw, region, 0}};
+    int two = dt->nslots >= DT3_PARALLEL_MIN;
+    if (two)
+        dt3_run_pair(export_half, &half[0], &half[1]);
+    else {
+        half[0].w1 = nw;
+        export_half(&half[0]);
+    }
     nof_idx ne = 0;
     for (size_t w = 0; w < nw; w++) {
         before[w] = ne;
-        ne += (nof_idx)__builtin_popcountll(live[w]);
+        ne += (nof_idx)popcount64(live[w]);
     }
     m->ne = ne;
-    nof_idx e = 0;
-    for (nof_idx t = 0; t < dt->nslots; t++) {
-        if (!((live[t >> 6] >> (t & 63)) & 1u))
-            continue;
-        const nof_idx *v = DT3_V(dt, t);
-        for (int f = 0; f < 4; f++) {
-            m->elem[4 * (size_t)e + f] = dt->ext[v[f]];
-            nof_idx c = v[4 + f], a = NOF_NONE;
-            if (c != NOF_NONE) {
-                nof_idx u = c >> 2;
-                uint64_t word = live[u >> 6], bit = 1ull << (u & 63);
-                if (word & bit)
-                    a = 4 * (before[u >> 6] + (nof_idx)__builtin_popcountll(word & (bit - 1))) +
-                        (c & 3);
-            }
-            m->adj[4 * (size_t)e + f] = a;
-        }
-        m->eregion[e] = region >= 0 || !dt->treg ? region : dt->treg[t];
-        m->elock[e] = dt->tflags[t] & DT3_LOCKS;
-        e++;
-    }
+    half[0].pass = half[1].pass = 1;
+    if (two)
+        dt3_run_pair(export_half, &half[0], &half[1]);
+    else
+        export_half(&half[0]);
     free(live);
     free(before);
     m->adj_valid = 1;

@@ -1,21 +1,16 @@
 /* The 3D Delaunay kernel's shared machinery: storage, the perturbed predicates, point
  * location, the cavity fill used by both the Bowyer-Watson and the constrained kernel. */
+#define _GNU_SOURCE /* sched_getaffinity */
 #include <math.h>
+#include <pthread.h>
+#include <sched.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include "delaunay3d/delaunay3d_impl.h"
 #include "predicates/predicates.h"
-
-int dt3_ghost_pos(const nof_dt3 *dt, nof_idx t)
-{
-    const nof_idx *v = DT3_V(dt, t);
-    for (int i = 0; i < 4; i++)
-        if (v[i] == DT3_INF)
-            return i;
-    return -1;
-}
 
 static int grow_array(void **p, size_t n, size_t size)
 {
@@ -28,6 +23,23 @@ static int grow_array(void **p, size_t n, size_t size)
 
 #define DT3_HUGE (8u << 20)
 
+void dt3_advise_huge(void *p, size_t bytes)
+{
+#ifdef MADV_HUGEPAGE
+    const size_t huge = (size_t)2 << 20;
+    if (!p || bytes < 4 * huge)
+        return;
+    size_t page = (size_t)sysconf(_SC_PAGESIZE);
+    uintptr_t lo = ((uintptr_t)p + page - 1) & ~(uintptr_t)(page - 1);
+    uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)(page - 1);
+    if (hi > lo)
+        (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE); /* advice only: failure is harmless */
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
 void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes)
 {
     if (new_bytes < DT3_HUGE)
@@ -35,13 +47,31 @@ void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes)
     void *q;
     if (posix_memalign(&q, 2u << 20, new_bytes))
         return NULL;
-#ifdef MADV_HUGEPAGE
-    madvise(q, new_bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
-#endif
+    dt3_advise_huge(q, new_bytes);
     if (p)
         memcpy(q, p, old_bytes < new_bytes ? old_bytes : new_bytes);
     free(p);
     return q;
+}
+
+int dt3_two_threads(void)
+{
+    /* the processors this thread may run on (a CPU set or container limit counts) */
+    cpu_set_t set;
+    return sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) >= 2
+                                                       : sysconf(_SC_NPROCESSORS_ONLN) >= 2;
+}
+
+void dt3_run_pair(void *(*fn)(void *), void *a, void *b)
+{
+    pthread_t t;
+    if (!dt3_two_threads() || pthread_create(&t, NULL, fn, a) != 0) {
+        fn(a);
+        fn(b);
+        return;
+    }
+    fn(b);
+    pthread_join(t, NULL);
 }
 
 void dt3_big_free(void *p) { free(p); }

@@ -89,7 +89,13 @@ static inline int dt3_is_ghost(const nof_dt3 *dt, nof_idx t)
     const nof_idx *v = DT3_V(dt, t);
     return v[0] == DT3_INF || v[1] == DT3_INF || v[2] == DT3_INF || v[3] == DT3_INF;
 }
-int dt3_ghost_pos(const nof_dt3 *dt, nof_idx t);
+/* Position of DT3_INF in slot t, -1 for a finite tetrahedron (inline: every conflict
+ * test asks). */
+static inline int dt3_ghost_pos(const nof_dt3 *dt, nof_idx t)
+{
+    const nof_idx *v = DT3_V(dt, t);
+    return v[0] == DT3_INF ? 0 : v[1] == DT3_INF ? 1 : v[2] == DT3_INF ? 2 : v[3] == DT3_INF ? 3 : -1;
+}
 int dt3_reserve_slots(nof_dt3 *dt, nof_idx want);
 int dt3_reserve_points(nof_dt3 *dt, nof_idx want);
 nof_idx dt3_new_slot(nof_dt3 *dt);             /* capacity must have been reserved */
@@ -111,6 +117,17 @@ void dt3_set_vtet(nof_dt3 *dt, nof_idx t);
  * page faults on the random accesses of the kernel). */
 void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes);
 void dt3_big_free(void *p);
+/* Advises transparent huge pages for a large block about to be filled (no-op for small
+ * blocks). */
+void dt3_advise_huge(void *p, size_t bytes);
+/* Bulk work on large inputs (BRIO keys, export) runs in two halves at once; below this
+ * many items a thread costs more than it saves. */
+#define DT3_PARALLEL_MIN 50000
+/* 1 when this thread may run on a second processor. */
+int dt3_two_threads(void);
+/* fn(a) on a second thread and fn(b) on this one, both done on return (both here when
+ * there is one processor or no thread starts); the halves never depend on which. */
+void dt3_run_pair(void *(*fn)(void *), void *a, void *b);
 
 /* ---- the perturbed conflict test, inline: it is the inner loop of every insertion ---- */
 

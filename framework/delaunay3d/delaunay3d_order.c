@@ -22,46 +22,48 @@ static uint64_t splitmix64(uint64_t *s)
     return z ^ (z >> 31);
 }
 
+/* Spreads the 16 low bits of x to every third bit (bit b to bit 3b). */
+static uint64_t spread3(uint64_t x)
+{
+    x &= 0xffffu;
+    x = (x | (x << 16)) & 0x0000ff0000ffull;
+    x = (x | (x << 8)) & 0x00f00f00f00full;
+    x = (x | (x << 4)) & 0x0c30c30c30c3ull;
+    x = (x | (x << 2)) & 0x249249249249ull;
+    return x;
+}
+
 /* Hilbert index of the integer point x[3] (Skilling's transpose method: undo the
- * excess work of a Gray-code walk axis by axis, then interleave the bits). */
+ * excess work of a Gray-code walk axis by axis, then interleave the bits).  Branch-free:
+ * the bit tests are unpredictable, and this runs once per point. */
 static uint64_t hilbert_key(uint32_t x[3])
 {
     const uint32_t top = 1u << (HILBERT_BITS - 1);
     for (uint32_t q = top; q > 1; q >>= 1) {
         uint32_t low = q - 1;
         for (int i = 0; i < 3; i++) {
-            if (x[i] & q)
-                x[0] ^= low;
-            else {
-                uint32_t t = (x[0] ^ x[i]) & low;
-                x[0] ^= t;
-                x[i] ^= t;
-            }
+            /* bit q of x[i] set: invert the low bits of x[0]; else exchange them */
+            uint32_t set = 0u - ((x[i] & q) != 0);
+            uint32_t t = (x[0] ^ x[i]) & low & ~set;
+            x[0] ^= (low & set) | t;
+            x[i] ^= t;
         }
     }
     x[1] ^= x[0];
     x[2] ^= x[1];
     uint32_t t = 0;
     for (uint32_t q = top; q > 1; q >>= 1)
-        if (x[2] & q)
-            t ^= q - 1;
+        t ^= (q - 1) & (0u - ((x[2] & q) != 0));
     for (int i = 0; i < 3; i++)
         x[i] ^= t;
-    uint64_t key = 0;
-    for (int b = HILBERT_BITS - 1; b >= 0; b--)
-        for (int i = 0; i < 3; i++)
-            key = (key << 1) | ((x[i] >> b) & 1u);
-    return key;
+    return (spread3(x[0]) << 2) | (spread3(x[1]) << 1) | spread3(x[2]);
 }
 
-/* LSD radix sort of keyed records by key (ties keep their order: stable). */
-static int radix_sort(keyed *a, size_t n)
+/* LSD radix sort of keyed records by key (ties keep their order: stable); tmp holds n. */
+static void radix_sort(keyed *a, keyed *tmp, size_t n)
 {
     if (n < 2)
-        return 0;
-    keyed *tmp = malloc(n * sizeof *tmp);
-    if (!tmp)
-        return NOF_ENOMEM;
+        return;
     size_t count[2048];
     keyed *src = a, *dst = tmp;
     for (int shift = 0; shift < 3 * HILBERT_BITS; shift += 11) {
@@ -82,8 +84,32 @@ static int radix_sort(keyed *a, size_t n)
     }
     if (src != a)
         memcpy(a, src, n * sizeof *a);
-    free(tmp);
-    return 0;
+}
+
+/* Hilbert keys of the points order[i0 .. i1-1], in one of two halves. */
+typedef struct key_job {
+    const double *xyz;
+    const nof_idx *order;
+    keyed *rec;
+    size_t i0, i1;
+    const double *lo;
+    double scale;
+} key_job;
+
+static void *make_keys(void *arg)
+{
+    const key_job *j = arg;
+    for (size_t i = j->i0; i < j->i1; i++) {
+        nof_idx id = j->order[i];
+        uint32_t q[3];
+        for (int k = 0; k < 3; k++) {
+            double v = (j->xyz[3 * (size_t)id + k] - j->lo[k]) * j->scale;
+            q[k] = v <= 0 ? 0u : (uint32_t)v;
+        }
+        j->rec[i].key = hilbert_key(q);
+        j->rec[i].id = id;
+    }
+    return NULL;
 }
 
 int dt3_brio_order(const double *xyz, nof_idx n, nof_idx *order)
@@ -118,32 +144,33 @@ int dt3_brio_order(const double *xyz, nof_idx n, nof_idx *order)
         order[j] = t;
     }
 
-    keyed *rec = malloc((size_t)n * sizeof *rec);
-    if (!rec)
+    /* every point's key at once (each belongs to one round), in two halves */
+    size_t total = (size_t)n, big = total > 128 ? total - total / 2 : total; /* largest round */
+    keyed *rec = malloc(total * sizeof *rec), *tmp = malloc(big * sizeof *tmp);
+    if (!rec || !tmp) {
+        free(rec);
+        free(tmp);
         return NOF_ENOMEM;
+    }
+    key_job half[2] = {{xyz, order, rec, 0, total / 2, lo, scale},
+                       {xyz, order, rec, total / 2, total, lo, scale}};
+    if (total >= DT3_PARALLEL_MIN)
+        dt3_run_pair(make_keys, &half[0], &half[1]);
+    else {
+        half[0].i1 = total;
+        make_keys(&half[0]);
+    }
     /* rounds [0, r0), [r0, 2 r0), ... doubling, the last one the second half */
-    size_t end = (size_t)n;
+    size_t end = total;
     while (end > 0) {
         size_t start = end > 128 ? end / 2 : 0;
         size_t m = end - start;
-        for (size_t i = 0; i < m; i++) {
-            nof_idx id = order[start + i];
-            uint32_t q[3];
-            for (int k = 0; k < 3; k++) {
-                double v = (xyz[3 * (size_t)id + k] - lo[k]) * scale;
-                q[k] = v <= 0 ? 0u : (uint32_t)v;
-            }
-            rec[i].key = hilbert_key(q);
-            rec[i].id = id;
-        }
-        if (radix_sort(rec, m)) {
-            free(rec);
-            return NOF_ENOMEM;
-        }
+        radix_sort(rec + start, tmp, m);
         for (size_t i = 0; i < m; i++)
-            order[start + i] = rec[i].id;
+            order[start + i] = rec[start + i].id;
         end = start;
     }
     free(rec);
+    free(tmp);
     return 0;
 }

@@ -1,5 +1,7 @@
 /* Unit tests of the 3D Delaunay kernel: random points against a brute-force Delaunay,
  * cospherical lattices (perturbation consistency), determinism, export, CDK, flips. */
+#define _GNU_SOURCE /* sched_setaffinity */
+#include <sched.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -310,6 +312,38 @@ static void determinism(void **state)
     free(y);
 }
 
+/* Above the bulk threshold the BRIO keys and the export run in two halves at once: the
+ * result must be a valid Delaunay mesh, and the same bytes when the process may use only
+ * one processor (the halves then run one after the other). */
+static void bulk_two_halves(void **state)
+{
+    (void)state;
+    const int n = 60000; /* above DT3_PARALLEL_MIN points and slots */
+    double *x = random_points(n, 29);
+    nof_mesh *a = triangulate(x, n);
+    check_mesh(a);
+    cpu_set_t all, one;
+    int pinned = sched_getaffinity(0, sizeof all, &all) == 0;
+    if (pinned) {
+        CPU_ZERO(&one);
+        for (int c = 0; c < CPU_SETSIZE; c++)
+            if (CPU_ISSET(c, &all)) {
+                CPU_SET(c, &one);
+                break;
+            }
+        pinned = sched_setaffinity(0, sizeof one, &one) == 0;
+    }
+    nof_mesh *b = triangulate(x, n);
+    if (pinned)
+        assert_int_equal(sched_setaffinity(0, sizeof all, &all), 0);
+    assert_int_equal(a->ne, b->ne);
+    assert_memory_equal(a->elem, b->elem, 4 * (size_t)a->ne * sizeof *a->elem);
+    assert_memory_equal(a->adj, b->adj, 4 * (size_t)a->ne * sizeof *a->adj);
+    nof_mesh_free(a);
+    nof_mesh_free(b);
+    free(x);
+}
+
 static void duplicates_and_errors(void **state)
 {
     (void)state;
@@ -522,6 +556,7 @@ int main(void)
         cmocka_unit_test(lattice_cospherical),
         cmocka_unit_test(cospherical_shell),
         cmocka_unit_test(determinism),
+        cmocka_unit_test(bulk_two_halves),
         cmocka_unit_test(duplicates_and_errors),
         cmocka_unit_test(cdk_insertion),
         cmocka_unit_test(cdk_on_boundary_and_constraints),
