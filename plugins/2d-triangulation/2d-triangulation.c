@@ -246,7 +246,7 @@ static int triangulation2d_run(const nof_host *h, nof_stage *st, nof_mesh *m)
                          "by closed loops (overlapping or crossing elements?)",
                          m->regions[r].name);
         else if (!rc && nloops > 0) {
-            rc = triangulation2d_domain(h->pred, m->xyz, ids, off, nloops, &out);
+            rc = triangulation2d_domain(h->pred, h->dt2, m->xyz, ids, off, nloops, &out);
             if (rc == NOF_EGEOM || rc == NOF_EALGO)
                 rc = h->fail(st, rc, "2d-triangulation: region %s: the unmeshed part (%d loops) "
                              "is not a valid polygonal domain", m->regions[r].name, (int)nloops);
@@ -270,7 +270,7 @@ static int triangulation2d_run(const nof_host *h, nof_stage *st, nof_mesh *m)
             continue;
         }
         int32_t loff[2] = {(int32_t)o, (int32_t)(o + n)};
-        rc = triangulation2d_domain(h->pred, m->xyz, in.verts, loff, 1, &out);
+        rc = triangulation2d_domain(h->pred, h->dt2, m->xyz, in.verts, loff, 1, &out);
         if (rc == NOF_EGEOM || rc == NOF_EALGO)
             rc = h->fail(st, rc, "2d-triangulation: cell %d is not a simple polygon", (int)c);
     }

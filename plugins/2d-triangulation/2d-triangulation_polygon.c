@@ -434,9 +434,149 @@ static int bridge(ctx *c, nof_idx **o, int32_t *on, const nof_idx *h, int32_t hn
     return 0;
 }
 
-int triangulation2d_domain(const nof_predicates *p, const double *xy, const nof_idx *ids,
+static int cmp_id(const void *x, const void *y)
+{
+    nof_idx a = *(const nof_idx *)x, b = *(const nof_idx *)y;
+    return (a > b) - (a < b);
+}
+
+/* position of id in the sorted unique ids u[0..n-1] (present by construction) */
+static nof_idx id_index(const nof_idx *u, nof_idx n, nof_idx id)
+{
+    const nof_idx *f = bsearch(&id, u, (size_t)n, sizeof *u, cmp_id);
+    return f ? (nof_idx)(f - u) : NOF_NONE;
+}
+
+enum { TRI_UNKNOWN = 0, TRI_IN = 1, TRI_OUT = 2 };
+
+/* The domain as the constrained Delaunay triangulation of its loop vertices with every
+ * loop edge locked, keeping the triangles reachable without crossing a loop edge from
+ * the left side of one (the domain side).  A triangle right of a loop edge that is not
+ * also left of one (a slit), or the hull, reached that way means the loops do not bound
+ * a domain: NOF_EALGO.  O(n log n) where the cutting is quadratic in the loop length. */
+static int domain_cdt(const nof_dt2_api *k, const double *xy, const nof_idx *ids,
                       const int32_t *off, int32_t nloops, triangulation2d_out *out)
 {
+    nof_idx n = off[nloops] - off[0], nu = 0;
+    nof_idx *u = malloc((size_t)n * sizeof *u);
+    double *uxy = malloc(2 * (size_t)n * sizeof *uxy);
+    nof_idx *vof = malloc((size_t)n * sizeof *vof);
+    nof_idx *pieces = NULL, npieces = 0, piece_cap = 0; /* vertex pairs of loop pieces */
+    uint8_t *state = NULL;
+    nof_idx *stack = NULL;
+    nof_dt2 *dt = NULL;
+    int rc = u && uxy && vof ? 0 : NOF_ENOMEM;
+    if (!rc) {
+        memcpy(u, ids + off[0], (size_t)n * sizeof *u);
+        qsort(u, (size_t)n, sizeof *u, cmp_id);
+        for (nof_idx i = 0; i < n; i++)
+            if (nu == 0 || u[i] != u[nu - 1])
+                u[nu++] = u[i];
+        for (nof_idx i = 0; i < nu; i++) {
+            uxy[2 * i] = xy[2 * u[i]];
+            uxy[2 * i + 1] = xy[2 * u[i] + 1];
+        }
+        dt = k->create();
+        rc = dt ? k->insert_points(dt, uxy, nu, vof) : NOF_ENOMEM;
+        if (rc == NOF_EGEOM)
+            rc = NOF_EALGO; /* all collinear: no domain */
+    }
+    for (nof_idx i = 0; i < nu && !rc; i++)
+        if (vof[i] != i)
+            rc = NOF_EALGO; /* two loop vertices at one place */
+    for (int32_t l = 0; l < nloops && !rc; l++) {
+        int32_t ln = off[l + 1] - off[l];
+        for (int32_t i = 0; i < ln && !rc; i++) {
+            nof_idx a = id_index(u, nu, ids[off[l] + i]);
+            nof_idx b = id_index(u, nu, ids[off[l] + (i + 1) % ln]);
+            if (a == b || (rc = k->insert_segment(dt, a, b, 0))) {
+                rc = rc == NOF_ENOMEM ? rc : NOF_EALGO;
+                break;
+            }
+            /* a vertex on the segment splits it: every piece has the domain on its left */
+            nof_idx nc;
+            const nof_idx *chain = k->segment_chain(dt, &nc);
+            for (nof_idx c = 0; c + 1 < nc && !rc; c++) {
+                if (npieces == piece_cap) {
+                    nof_idx cap = piece_cap ? 2 * piece_cap : 256;
+                    nof_idx *g = realloc(pieces, 2 * (size_t)cap * sizeof *g);
+                    if (!g) {
+                        rc = NOF_ENOMEM;
+                        break;
+                    }
+                    pieces = g;
+                    piece_cap = cap;
+                }
+                pieces[2 * npieces] = chain[c];
+                pieces[2 * npieces++ + 1] = chain[c + 1];
+            }
+        }
+    }
+    nof_idx nt = rc ? 0 : k->ntriangles(dt);
+    if (!rc) {
+        state = calloc((size_t)nt + 1, 1);
+        stack = malloc(((size_t)nt + 1) * sizeof *stack);
+        rc = state && stack ? 0 : NOF_ENOMEM;
+    }
+    /* the half-edges now (later segments flip triangles, so slots change): their
+     * triangles are inside, the ones across outside unless inside by another piece */
+    for (nof_idx i = 0; i < npieces && !rc; i++) {
+        pieces[i] = k->find_edge(dt, pieces[2 * i], pieces[2 * i + 1]);
+        if (pieces[i] == NOF_NONE) /* locked edges stay */
+            rc = NOF_EALGO;
+    }
+    nof_idx top = 0;
+    for (nof_idx i = 0; i < npieces && !rc; i++)
+        if (state[pieces[i] / 3] != TRI_IN) {
+            state[pieces[i] / 3] = TRI_IN;
+            stack[top++] = pieces[i] / 3;
+        }
+    for (nof_idx i = 0; i < npieces && !rc; i++) {
+        nof_idx r = k->neighbor(dt, pieces[i]) / 3;
+        if (state[r] == TRI_UNKNOWN)
+            state[r] = TRI_OUT;
+    }
+    while (top > 0 && !rc) {
+        nof_idx t = stack[--top];
+        if (k->is_infinite(dt, t)) {
+            rc = NOF_EALGO; /* a loop edge with the hull on its left */
+            break;
+        }
+        for (int e = 0; e < 3; e++) {
+            if (k->edge_locked(dt, 3 * t + e, NULL, NULL))
+                continue;
+            nof_idx o = k->neighbor(dt, 3 * t + e) / 3;
+            if (state[o] == TRI_OUT) {
+                rc = NOF_EALGO;
+                break;
+            }
+            if (state[o] == TRI_UNKNOWN) {
+                state[o] = TRI_IN;
+                stack[top++] = o;
+            }
+        }
+    }
+    for (nof_idx t = 0; t < nt && !rc; t++)
+        if (state[t] == TRI_IN)
+            rc = emit(out, u[k->tri_vertex(dt, t, 0)], u[k->tri_vertex(dt, t, 1)],
+                      u[k->tri_vertex(dt, t, 2)]);
+    if (dt)
+        k->destroy(dt);
+    free(u);
+    free(uxy);
+    free(vof);
+    free(pieces);
+    free(state);
+    free(stack);
+    return rc;
+}
+
+int triangulation2d_domain(const nof_predicates *p, const nof_dt2_api *kernel, const double *xy,
+                           const nof_idx *ids, const int32_t *off, int32_t nloops,
+                           triangulation2d_out *out)
+{
+    if (kernel && off[nloops] - off[0] >= TRIANGULATION2D_CDT_MIN)
+        return domain_cdt(kernel, xy, ids, off, nloops, out);
     ctx c;
     memset(&c, 0, sizeof c);
     c.p = p;

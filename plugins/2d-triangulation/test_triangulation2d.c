@@ -1,5 +1,5 @@
-/* Unit tests of 2d-triangulation: the reflex-cutting triangulator on random polygons with
- * holes and collinear runs, and the plugin on PSLGs (nested regions, a region touching
+/* Unit tests of 2d-triangulation: the reflex-cutting triangulator and the kernel's
+ * constrained Delaunay path on random polygons with holes, collinear runs and invalid loops, and the plugin on PSLGs (nested regions, a region touching
  * itself, layer cells from 2d-noffset with and without keep_quads). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -10,6 +10,7 @@
 
 #include "../2d-noffset/noffset2d_geom.h"
 #include "../2d-noffset/noffset2d_testutil.h"
+#include "delaunay2d/delaunay2d.h"
 #include "predicates/predicates.h"
 #include "triangulation2d_polygon.h"
 
@@ -54,16 +55,19 @@ static void check_triangulation(const double *xy, const triangulation2d_out *out
     assert_true(fabs(s - area) <= 1e-9 * fabs(area));
 }
 
-static void test_random_polygons_with_holes(void **state)
+/* random star-shaped polygons with up to four square holes, cut (kernel NULL, 3 ... 42
+ * vertices) or, with the kernel and 64 ... 363 vertices, as a constrained Delaunay
+ * triangulation */
+static void random_polygons_with_holes(const nof_dt2_api *kernel)
 {
-    (void)state;
-    unsigned seed = 99;
+    unsigned seed = kernel ? 7 : 99;
     int cases = getenv("NOF_TEST_QUICK") ? 40 : 300;
     for (int k = 0; k < cases; k++) {
         double xy[2 * 400];
         nof_idx ids[400];
         int32_t off[8];
-        int n = 3 + (int)(urand(&seed) * 40), np = 0;
+        int n = kernel ? TRIANGULATION2D_CDT_MIN + (int)(urand(&seed) * 300)
+                       : 3 + (int)(urand(&seed) * 40), np = 0;
         off[0] = 0;
         /* outer: star-shaped around the origin (angular gaps below pi), radii in [0.5, 1] */
         double rmin = 1;
@@ -100,10 +104,71 @@ static void test_random_polygons_with_holes(void **state)
             off[2 + h] = np;
         }
         triangulation2d_out out = {0};
-        assert_int_equal(triangulation2d_domain(P(), xy, ids, off, 1 + nh, &out), 0);
+        assert_int_equal(triangulation2d_domain(P(), kernel, xy, ids, off, 1 + nh, &out), 0);
         check_triangulation(xy, &out, np, nh, area);
         free(out.tri);
     }
+}
+
+static void test_random_polygons_with_holes(void **state)
+{
+    (void)state;
+    random_polygons_with_holes(NULL);
+}
+
+static void test_random_polygons_with_holes_by_the_kernel(void **state)
+{
+    (void)state;
+    random_polygons_with_holes(&nof_dt2_table);
+}
+
+/* loops that bound no domain are refused by the kernel path: two crossing squares, a
+ * clockwise outer loop, and a loop vertex twice at one place */
+static void test_kernel_path_refuses_invalid_loops(void **state)
+{
+    (void)state;
+    enum { N = 40 }; /* points per side: 4 N >= TRIANGULATION2D_CDT_MIN */
+    double xy[2 * 8 * N];
+    nof_idx ids[8 * N];
+    int np = 0;
+    for (int sq = 0; sq < 2; sq++) {
+        const double o = sq ? 0.5 : 0.0; /* the second square overlaps the first */
+        const double c[4][2] = {{o, o}, {o + 1, o}, {o + 1, o + 1}, {o, o + 1}};
+        for (int e = 0; e < 4; e++)
+            for (int i = 0; i < N; i++) {
+                double t = (double)i / N;
+                xy[2 * np] = c[e][0] + t * (c[(e + 1) % 4][0] - c[e][0]);
+                xy[2 * np + 1] = c[e][1] + t * (c[(e + 1) % 4][1] - c[e][1]);
+                ids[np] = np;
+                np++;
+            }
+    }
+    const nof_dt2_api *k = &nof_dt2_table;
+    int32_t crossing[3] = {0, 4 * N, 8 * N};
+    triangulation2d_out out = {0};
+    assert_int_equal(triangulation2d_domain(P(), k, xy, ids, crossing, 2, &out), NOF_EALGO);
+    assert_int_equal(out.ntri, 0);
+    /* the first square alone, clockwise: the hull is on the left of its edges */
+    nof_idx cw[4 * N];
+    for (int i = 0; i < 4 * N; i++)
+        cw[i] = ids[4 * N - 1 - i];
+    int32_t one[2] = {0, 4 * N};
+    assert_int_equal(triangulation2d_domain(P(), k, xy, cw, one, 1, &out), NOF_EALGO);
+    /* counter-clockwise it is fine */
+    assert_int_equal(triangulation2d_domain(P(), k, xy, ids, one, 1, &out), 0);
+    check_triangulation(xy, &out, 4 * N, 0, 1.0);
+    free(out.tri);
+    /* a second id at the place of vertex 0 */
+    xy[2 * (4 * N)] = xy[0];
+    xy[2 * (4 * N) + 1] = xy[1];
+    nof_idx dup[4 * N + 1];
+    for (int i = 0; i < 4 * N; i++)
+        dup[i] = ids[i];
+    dup[4 * N] = 4 * N;
+    int32_t dn[2] = {0, 4 * N + 1};
+    triangulation2d_out o2 = {0};
+    assert_int_equal(triangulation2d_domain(P(), k, xy, dup, dn, 1, &o2), NOF_EALGO);
+    free(o2.tri);
 }
 
 static void test_collinear_runs_give_no_degenerate_triangles(void **state)
@@ -126,7 +191,7 @@ static void test_collinear_runs_give_no_degenerate_triangles(void **state)
     }
     int32_t off[2] = {0, np};
     triangulation2d_out out = {0};
-    assert_int_equal(triangulation2d_domain(P(), xy, ids, off, 1, &out), 0);
+    assert_int_equal(triangulation2d_domain(P(), NULL, xy, ids, off, 1, &out), 0);
     check_triangulation(xy, &out, np, 0, 4.5);
     free(out.tri);
     /* a hole that is not inside any outer loop is an error, not a crash */
@@ -134,7 +199,7 @@ static void test_collinear_runs_give_no_degenerate_triangles(void **state)
     nof_idx ids2[8] = {0, 1, 2, 3, 4, 5, 6, 7};
     int32_t off2[3] = {0, 4, 8};
     triangulation2d_out o2 = {0};
-    assert_int_equal(triangulation2d_domain(P(), xy2, ids2, off2, 2, &o2), NOF_EGEOM);
+    assert_int_equal(triangulation2d_domain(P(), NULL, xy2, ids2, off2, 2, &o2), NOF_EGEOM);
     free(o2.tri);
 }
 
@@ -254,6 +319,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_polygons_with_holes),
+        cmocka_unit_test(test_random_polygons_with_holes_by_the_kernel),
+        cmocka_unit_test(test_kernel_path_refuses_invalid_loops),
         cmocka_unit_test(test_collinear_runs_give_no_degenerate_triangles),
         cmocka_unit_test(test_plugin_on_nested_regions),
         cmocka_unit_test(test_region_touching_itself),

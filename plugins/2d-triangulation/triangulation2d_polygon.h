@@ -16,11 +16,20 @@ typedef struct triangulation2d_out {
     int32_t ntri, cap;
 } triangulation2d_out;
 
+/* Domains with at least this many loop vertices are triangulated by the 2D kernel
+ * (constrained Delaunay, O(n log n)) when one is given: cutting is quadratic in the
+ * length of a loop, and the voids of a fine layered mesh have loops of 10^5 vertices.
+ * Smaller ones (layer cells, small voids) are cut, which costs no kernel set-up. */
+#define TRIANGULATION2D_CDT_MIN 64
+
 /* xy: coordinates of the ids (2 doubles each, borrowed).  loops: nloops loops, loop k
- * being ids[off[k] .. off[k+1]-1].  Appends triangles to *out.  0, NOF_ENOMEM, NOF_EGEOM
- * (a hole outside every outer loop, a loop with fewer than three vertices) or NOF_EALGO
- * (no valid diagonal: the loops were not a valid polygonal domain). */
-int triangulation2d_domain(const nof_predicates *p, const double *xy, const nof_idx *ids,
-                      const int32_t *off, int32_t nloops, triangulation2d_out *out);
+ * being ids[off[k] .. off[k+1]-1].  kernel: the host's 2D kernel, or NULL to always cut.
+ * Appends triangles to *out.  0, NOF_ENOMEM, NOF_EGEOM (a hole outside every outer loop,
+ * a loop with fewer than three vertices) or NOF_EALGO (no valid diagonal, crossing loop
+ * edges, a loop vertex twice at one place: the loops were not a valid polygonal
+ * domain). */
+int triangulation2d_domain(const nof_predicates *p, const nof_dt2_api *kernel, const double *xy,
+                           const nof_idx *ids, const int32_t *off, int32_t nloops,
+                           triangulation2d_out *out);
 
 #endif
