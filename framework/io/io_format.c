@@ -48,12 +48,17 @@ static u128 shift_round(u128 n, int s)
     return (r > half || (r == half && (q & 1))) ? q + 1 : q;
 }
 
+/* 10^k for k in 0 ... 20 */
 static u128 pow10_u128(int k)
 {
-    u128 p = 1;
-    while (k-- > 0)
-        p *= 10;
-    return p;
+    static const uint64_t p19[20] = {1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull,
+                                     1000000ull, 10000000ull, 100000000ull, 1000000000ull,
+                                     10000000000ull, 100000000000ull, 1000000000000ull,
+                                     10000000000000ull, 100000000000000ull,
+                                     1000000000000000ull, 10000000000000000ull,
+                                     100000000000000000ull, 1000000000000000000ull,
+                                     10000000000000000000ull};
+    return k < 20 ? (u128)p19[k] : (u128)p19[19] * 10u;
 }
 
 char *io_fmt_g17(char *p, double x)
@@ -108,9 +113,10 @@ char *io_fmt_g17(char *p, double x)
     if (X < -4 || X >= 17)
         return p + sprintf(p, "%.17g", x);
     char dig[17];
+    uint64_t d = (uint64_t)D; /* < 10^17: 64-bit divisions */
     for (int i = 16; i >= 0; i--) {
-        dig[i] = (char)('0' + (int)(D % 10));
-        D /= 10;
+        dig[i] = (char)('0' + (int)(d % 10));
+        d /= 10;
     }
     int nd = 17; /* significant digits left after removing trailing zeros */
     while (nd > 1 && dig[nd - 1] == '0')
