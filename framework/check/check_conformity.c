@@ -32,8 +32,8 @@ static int cmp_pt_key(const void *a, const void *b)
     return (p->i > q->i) - (p->i < q->i);
 }
 
-/* Mesh point with exactly the coordinates x, or NOF_NONE. */
-static nof_idx find_point(const pt_key *keys, int64_t n, int dim, const double *x)
+/* First of keys[0..n) with exactly the coordinates x, or n. */
+static int64_t find_key(const pt_key *keys, int64_t n, int dim, const double *x)
 {
     pt_key k = {{x[0], x[1], dim == 3 ? x[2] : 0.0}, -1};
     int64_t lo = 0, hi = n;
@@ -44,9 +44,42 @@ static nof_idx find_point(const pt_key *keys, int64_t n, int dim, const double *
         else
             hi = mid;
     }
-    if (lo < n && memcmp(keys[lo].x, k.x, sizeof k.x) == 0)
-        return keys[lo].i;
-    return NOF_NONE;
+    return lo < n && memcmp(keys[lo].x, k.x, sizeof k.x) == 0 ? lo : n;
+}
+
+/* For every geometry vertex the used mesh point with exactly its coordinates (the lowest
+ * index among several), or NOF_NONE: the geometry's few vertices are sorted and every
+ * mesh point looked up among them, rather than sorting the mesh's points. */
+static nof_idx *match_geometry_points(chk_ctx *c, const nof_mesh *g)
+{
+    int d = c->dim;
+    int64_t n = g->np;
+    pt_key *keys = malloc(((size_t)n + 1) * sizeof *keys);
+    nof_idx *first = malloc(((size_t)n + 1) * sizeof *first); /* per key position */
+    nof_idx *match = malloc(((size_t)n + 1) * sizeof *match); /* per geometry vertex */
+    if (!keys || !first || !match) {
+        free(keys);
+        free(first);
+        free(match);
+        return NULL;
+    }
+    for (int64_t i = 0; i < n; i++) {
+        const double *x = g->xyz + (size_t)d * i;
+        keys[i] = (pt_key){{x[0], x[1], d == 3 ? x[2] : 0.0}, (nof_idx)i};
+        first[i] = NOF_NONE;
+    }
+    qsort(keys, (size_t)n, sizeof *keys, cmp_pt_key);
+    for (nof_idx i = 0; i < c->np && n > 0; i++) /* ascending: the first match is the lowest */
+        if (c->used[i]) {
+            int64_t k = find_key(keys, n, d, chk_point(c, i));
+            if (k < n && first[k] == NOF_NONE)
+                first[k] = i;
+        }
+    for (int64_t i = 0; i < n; i++)
+        match[i] = first[find_key(keys, n, d, g->xyz + (size_t)d * i)];
+    free(keys);
+    free(first);
+    return match;
 }
 
 static void mark_geometry(chk_ctx *c, nof_idx a, nof_idx b, nof_idx d)
@@ -353,27 +386,44 @@ static int check_regions(chk_ctx *c, const nof_mesh *seeds, int barrier_geometry
             uf[a < b ? b : a] = a < b ? a : b;
     }
     int dim = c->dim, region_seeds = 0;
+    /* the first positive simplex containing each seed, all seeds in one pass */
+    int64_t *seed_in = malloc(((size_t)seeds->nseeds + 1) * sizeof *seed_in);
+    if (!seed_in) {
+        free(uf);
+        free(creg);
+        free(cset);
+        return NOMEM(c);
+    }
+    nof_idx left = seeds->nseeds;
+    for (nof_idx s = 0; s < seeds->nseeds; s++)
+        seed_in[s] = -1;
+    for (int64_t t = 0; t < c->nt && left > 0; t++) {
+        if (c->tsign[t] <= 0)
+            continue;
+        const nof_idx *v = c->tv + t * c->nv;
+        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (int q = 0; q < c->nv; q++)
+            for (int k = 0; k < dim; k++) {
+                lo[k] = fmin(lo[k], chk_point(c, v[q])[k]);
+                hi[k] = fmax(hi[k], chk_point(c, v[q])[k]);
+            }
+        for (nof_idx s = 0; s < seeds->nseeds; s++) {
+            if (seed_in[s] >= 0)
+                continue;
+            const double *x = seeds->seed_xyz + (size_t)dim * s;
+            int out = 0;
+            for (int k = 0; k < dim && !out; k++)
+                out = x[k] < lo[k] || x[k] > hi[k];
+            if (!out && simplex_contains(c, t, x)) {
+                seed_in[s] = t;
+                left--;
+            }
+        }
+    }
     for (nof_idx s = 0; s < seeds->nseeds; s++) {
-        const double *x = seeds->seed_xyz + (size_t)dim * s;
         int32_t reg = seeds->seed_region[s];
         region_seeds += reg != NOF_NONE;
-        int64_t found = -1;
-        for (int64_t t = 0; t < c->nt && found < 0; t++) {
-            if (c->tsign[t] <= 0)
-                continue;
-            const nof_idx *v = c->tv + t * c->nv;
-            int out = 0;
-            for (int k = 0; k < dim && !out; k++) {
-                double lo = INFINITY, hi = -INFINITY;
-                for (int q = 0; q < c->nv; q++) {
-                    lo = fmin(lo, chk_point(c, v[q])[k]);
-                    hi = fmax(hi, chk_point(c, v[q])[k]);
-                }
-                out = x[k] < lo || x[k] > hi;
-            }
-            if (!out && simplex_contains(c, t, x))
-                found = t;
-        }
+        int64_t found = seed_in[s];
         if (reg == NOF_NONE) {
             r->covered_holes += found >= 0;
             continue;
@@ -398,6 +448,7 @@ static int check_regions(chk_ctx *c, const nof_mesh *seeds, int barrier_geometry
                 chk_flag(c, t, NOF_CHECK_F_REGION);
             }
         }
+    free(seed_in);
     free(uf);
     free(creg);
     free(cset);
@@ -429,8 +480,8 @@ static int cmp_i64_pair(const void *x, const void *y)
 
 /* 3D: the geometry's triangles grouped into its planar facets (edge-adjacent, coplanar
  * (exact), same marker), each facet checked for recovery. */
-static int geometry_facets3(chk_ctx *c, const nof_mesh *g, const pt_key *keys, int64_t nk,
-                            double M, int64_t *stamp)
+static int geometry_facets3(chk_ctx *c, const nof_mesh *g, const nof_idx *match, double M,
+                            int64_t *stamp)
 {
     nof_check_report *r = c->r;
     int64_t nt = g->nb;
@@ -491,7 +542,7 @@ static int geometry_facets3(chk_ctx *c, const nof_mesh *g, const pt_key *keys, i
             int64_t t = order[j][1];
             const double *P[3];
             for (int k = 0; k < 3 && ok; k++) {
-                nof_idx v = find_point(keys, nk, 3, g->xyz + 3 * (size_t)bv[3 * t + k]);
+                nof_idx v = match[bv[3 * t + k]];
                 ok = v != NOF_NONE;
                 P[k] = ok ? chk_point(c, v) : NULL;
             }
@@ -522,39 +573,26 @@ int chk_conformity(chk_ctx *c)
         double M = 0.0;
         for (nof_idx i = 0; i < g->np * d; i++)
             M = fmax(M, fabs(g->xyz[i]));
-        pt_key *keys = malloc(((size_t)c->np + 1) * sizeof *keys);
+        nof_idx *match = match_geometry_points(c, g);
         int64_t *stamp = malloc(((size_t)c->nf + 1) * sizeof *stamp);
-        if (!keys || !stamp) {
-            free(keys);
+        if (!match || !stamp) {
+            free(match);
             free(stamp);
             return NOMEM(c);
         }
-        int64_t nk = 0;
-        for (nof_idx i = 0; i < c->np; i++)
-            if (c->used[i]) {
-                const double *x = chk_point(c, i);
-                keys[nk].x[0] = x[0];
-                keys[nk].x[1] = x[1];
-                keys[nk].x[2] = d == 3 ? x[2] : 0.0;
-                keys[nk].i = i;
-                nk++;
-            }
-        qsort(keys, (size_t)nk, sizeof *keys, cmp_pt_key);
         for (int64_t i = 0; i < c->nf; i++)
             stamp[i] = -1;
         if (d == 2) {
             r->geometry_facets = g->nb;
             for (nof_idx j = 0; j < g->nb; j++) {
-                nof_idx a = find_point(keys, nk, 2, g->xyz + 2 * (size_t)g->bverts[2 * (size_t)j]);
-                nof_idx b =
-                    find_point(keys, nk, 2, g->xyz + 2 * (size_t)g->bverts[2 * (size_t)j + 1]);
+                nof_idx a = match[g->bverts[2 * (size_t)j]], b = match[g->bverts[2 * (size_t)j + 1]];
                 int ok = a != NOF_NONE && b != NOF_NONE && segment_recovered(c, a, b, M);
                 r->missing_geometry_facets += !ok;
             }
         } else {
-            rc = geometry_facets3(c, g, keys, nk, M, stamp);
+            rc = geometry_facets3(c, g, match, M, stamp);
         }
-        free(keys);
+        free(match);
         free(stamp);
         if (rc)
             return rc;
