@@ -48,6 +48,7 @@ void nof_dt3_destroy(nof_dt3 *dt)
     free(dt->intl);
     free(dt->cav);
     free(dt->bf);
+    free(dt->eh);
     free(dt->split);
     free(dt);
 }

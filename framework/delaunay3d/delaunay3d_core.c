@@ -264,42 +264,61 @@ static int split_has_edge(const nof_dt3 *dt, nof_idx a, nof_idx b)
     return 0;
 }
 
-/* While the cavity is being replaced, the neighbour field of each boundary face holds
- * the index of its dt3_bface as DT3_MARK - index. */
-#define DT3_MARK (-2)
-#define DT3_UNKNOWN (-2)
+/* The new tetrahedra are linked to each other by the edges of the cavity's outline: the
+ * new tetrahedron on outline face (a, b, c) has across its face (P, a, b) the one on the
+ * other outline face with edge a-b.  The outline of a star-shaped cavity is an oriented
+ * surface, so that face holds the edge as b->a: a small hash table of directed edges
+ * (generation-stamped, so never cleared) pairs them in one pass.  Face j of a positive
+ * tetrahedron, its vertices in this order, is oriented the same way for every j. */
+static const int8_t face_order[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
-/* Position of x, which is a vertex of v (branch-free: the compares are unpredictable). */
-static inline int pos_of(const nof_idx *v, nof_idx x)
+static int reserve_edge_table(nof_dt3 *dt, size_t edges)
 {
-    return (v[1] == x) + 2 * (v[2] == x) + 3 * (v[3] == x);
+    size_t want = 256;
+    while (want < 4 * edges)
+        want *= 2;
+    if (want > dt->eh_cap) {
+        free(dt->eh);
+        dt->eh = calloc(want, sizeof *dt->eh);
+        if (!dt->eh) {
+            dt->eh_cap = 0;
+            return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory (cavity)");
+        }
+        dt->eh_cap = want;
+        dt->eh_gen = 0;
+    }
+    if (++dt->eh_gen == 0) {
+        memset(dt->eh, 0, dt->eh_cap * sizeof *dt->eh);
+        dt->eh_gen = 1;
+    }
+    return 0;
 }
 
-/* The new tetrahedron on boundary face (c, f) has, opposite its vertex j (j != f), the
- * face joining P to the edge {ea, eb} of face f.  Its neighbour is the new tetrahedron on
- * the next boundary face around that edge: turn around the edge through the cavity,
- * starting across the face of c opposite v_j, until a boundary face comes.  Returns that
- * boundary face's index (and in *face the face of its new tetrahedron), or NOF_NONE when
- * the turn ends on a face without neighbour (a split boundary face). */
-static nof_idx star_neighbour(const nof_dt3 *dt, nof_idx c, int j, nof_idx ea, nof_idx eb,
-                              int *face)
+/* Face `code` of a new tetrahedron holds the outline edge x->y: link it to the face that
+ * holds y->x if that one came already, else leave it for that one to find. */
+static inline void link_by_edge(nof_dt3 *dt, nof_idx code, nof_idx x, nof_idx y)
 {
-    nof_idx cur = c;
-    int pt = j; /* position in cur of the third vertex of the face we came through */
-    for (;;) {
-        const nof_idx *v = DT3_V(dt, cur);
-        int pa = pos_of(v, ea), pb = pos_of(v, eb);
-        int pw = 6 - pa - pb - pt; /* the fourth position */
-        nof_idx code = DT3_NF(dt, cur, pt);
-        if (code <= DT3_MARK) {
-            *face = pw;
-            return DT3_MARK - code;
+    uint32_t lo = (uint32_t)(x < y ? x : y), hi = (uint32_t)(x < y ? y : x);
+    uint32_t h = lo * 0x9E3779B1u ^ hi * 0x85EBCA77u;
+    h ^= h >> 15;
+    size_t mask = dt->eh_cap - 1;
+    const uint32_t gen = dt->eh_gen;
+    for (size_t k = h & mask;; k = (k + 1) & mask) {
+        dt3_edge_slot *e = &dt->eh[k];
+        if (e->gen != gen) {
+            e->gen = gen;
+            e->a = x;
+            e->b = y;
+            e->code = code;
+            DT3_N(dt, code) = NOF_NONE; /* unless its twin comes */
+            return;
         }
-        if (code == NOF_NONE)
-            return NOF_NONE;
-        nof_idx w = v[pw];
-        cur = code >> 2;
-        pt = pos_of(DT3_V(dt, cur), w);
+        if (e->a == y && e->b == x) {
+            DT3_N(dt, code) = e->code;
+            DT3_N(dt, e->code) = code;
+            e->a = e->b = DT3_INF - 1; /* used: matches no edge again */
+            return;
+        }
     }
 }
 
@@ -344,40 +363,19 @@ int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, int have_outline, nof_idx *created)
     }
     size_t nb = dt->nbf;
     int rc = dt3_reserve_slots(dt, dt->nslots + (nof_idx)nb);
+    if (!rc)
+        rc = reserve_edge_table(dt, 3 * nb / 2 + 1);
     if (rc)
         return rc;
-    /* phase 1, on the intact cavity: the neighbours of the new faces */
-    for (size_t i = 0; i < nb; i++)
-        DT3_NF(dt, dt->bf[i].c, dt->bf[i].f) = DT3_MARK - (nof_idx)i;
+    /* phase 1, on the intact cavity: what each new tetrahedron takes from its outline face */
     for (size_t i = 0; i < nb; i++) {
         dt3_bface *b = &dt->bf[i];
-        b->nb[0] = b->nb[1] = b->nb[2] = b->nb[3] = DT3_UNKNOWN;
-    }
-    for (size_t i = 0; i < nb; i++) {
-        dt3_bface *b = &dt->bf[i];
-        const nof_idx *v = DT3_V(dt, b->c);
-        memcpy(b->v, v, sizeof b->v);
+        memcpy(b->v, DT3_V(dt, b->c), sizeof b->v);
         b->v[b->f] = ip;
         b->region = dt->treg ? dt->treg[b->c] : 0;
         b->lock = (dt->tflags[b->c] >> b->f) & 1u;
-        for (int j = 0; j < 4; j++) {
-            if (j == b->f || b->nb[j] != DT3_UNKNOWN)
-                continue;
-            static const int other[4][4][2] = {
-                {{0, 0}, {2, 3}, {1, 3}, {1, 2}}, {{2, 3}, {0, 0}, {0, 3}, {0, 2}},
-                {{1, 3}, {0, 3}, {0, 0}, {0, 1}}, {{1, 2}, {0, 2}, {0, 1}, {0, 0}}};
-            int face = 0;
-            nof_idx k = star_neighbour(dt, b->c, j, v[other[j][b->f][0]], v[other[j][b->f][1]],
-                                       &face);
-            b->nb[j] = k;
-            b->nbface[j] = (int8_t)face;
-            if (k != NOF_NONE) { /* the relation is symmetric */
-                dt->bf[k].nb[face] = (nof_idx)i;
-                dt->bf[k].nbface[face] = (int8_t)j;
-            }
-        }
     }
-    /* phase 2: slots (the cavity's first, then free ones) and the new tetrahedra */
+    /* phase 2: slots (the cavity's first, then free ones), the new tetrahedra, their links */
     for (size_t k = 0; k < dt->ncav; k++) {
         if (dt3_is_ghost(dt, dt->cav[k]))
             dt->nghost--;
@@ -386,26 +384,28 @@ int dt3_fill_cavity(nof_dt3 *dt, nof_idx ip, int have_outline, nof_idx *created)
         if (k >= nb)
             dt3_free_slot(dt, dt->cav[k]);
     }
-    for (size_t i = 0; i < nb; i++)
-        dt->bf[i].t = i < dt->ncav ? dt->cav[i] : dt3_new_slot(dt);
     nof_idx last_finite = NOF_NONE;
     for (size_t i = 0; i < nb; i++) {
-        const dt3_bface *b = &dt->bf[i];
-        nof_idx t = b->t;
+        dt3_bface *b = &dt->bf[i];
+        nof_idx t = i < dt->ncav ? dt->cav[i] : dt3_new_slot(dt);
+        b->t = t;
         nof_idx *v = DT3_V(dt, t);
         memcpy(v, b->v, sizeof b->v);
         dt->tflags[t] = (uint8_t)(b->lock << b->f);
         dt->stamp[t] = 0;
         if (dt->treg)
             dt->treg[t] = b->region;
-        nof_idx code = 4 * t + b->f;
         DT3_NF(dt, t, b->f) = b->out;
         if (b->out != NOF_NONE)
-            DT3_N(dt, b->out) = code;
-        for (int j = 0; j < 4; j++)
-            if (j != b->f)
-                DT3_NF(dt, t, j) = b->nb[j] == NOF_NONE ? NOF_NONE
-                                                        : 4 * dt->bf[b->nb[j]].t + b->nbface[j];
+            DT3_N(dt, b->out) = 4 * t + b->f;
+        for (int j = 0; j < 4; j++) {
+            if (j == b->f)
+                continue;
+            /* face j in orientation order, turned to start at P: the edge is the rest */
+            const int8_t *o = face_order[j];
+            int r = o[0] == b->f ? 1 : o[1] == b->f ? 2 : 0;
+            link_by_edge(dt, 4 * t + j, b->v[o[r]], b->v[o[(r + 1) % 3]]);
+        }
         if (dt->vtet_valid)
             dt3_set_vtet(dt, t);
         if (v[0] == DT3_INF || v[1] == DT3_INF || v[2] == DT3_INF || v[3] == DT3_INF)

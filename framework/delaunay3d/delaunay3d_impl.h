@@ -35,13 +35,17 @@ typedef struct dt3_bface {
     int32_t f;
     nof_idx out;   /* neighbour code across the face, NOF_NONE on a boundary */
     nof_idx v[4];  /* the new tetrahedron: c with P in place of v[f] */
-    nof_idx nb[4]; /* index of the boundary face whose new tetrahedron is the neighbour
-                    * across face j != f, NOF_NONE for none; nbface[j] its face */
-    int8_t nbface[4];
     int32_t region;
     uint32_t lock; /* lock bit of the face */
     nof_idx t;     /* the slot the new tetrahedron goes to */
 } dt3_bface;
+
+/* One directed outline edge a->b waiting for its twin (delaunay3d_core.c). */
+typedef struct dt3_edge_slot {
+    uint32_t gen;  /* the slot is in use when it equals eh_gen */
+    nof_idx a, b;
+    nof_idx code;  /* the face of the new tetrahedron holding a->b */
+} dt3_edge_slot;
 
 struct nof_dt3 {
     /* points */
@@ -71,6 +75,9 @@ struct nof_dt3 {
     size_t ncav, cav_cap;
     dt3_bface *bf;
     size_t nbf, bf_cap;
+    dt3_edge_slot *eh;   /* edge table of one cavity fill, eh_cap a power of two */
+    size_t eh_cap;
+    uint32_t eh_gen;
     nof_idx *split;      /* vertex triples of locked faces split by the point */
     size_t nsplit, split_cap;
 
