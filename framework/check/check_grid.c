@@ -103,19 +103,23 @@ int chk_grid_build(chk_grid *g, int dim, const double *xyz, nof_idx np, const ui
     free(cellof);
     /* each cell's points by x, so that a query scans only the x range of its ball: the
      * cells of a graded mesh hold hundreds of layer points near an interface */
-    g->x = malloc(((size_t)count + 1) * sizeof *g->x);
-    if (!g->x) {
+    x_rec *xr = malloc(((size_t)count + 1) * sizeof *xr);
+    g->co = malloc(((size_t)count * (size_t)dim + 1) * sizeof *g->co);
+    if (!xr || !g->co) {
+        free(xr);
         chk_grid_free(g);
         return NOF_ENOMEM;
     }
     for (int64_t j = 0; j < count; j++)
-        g->x[j] = (x_rec){xyz[(size_t)dim * g->pts[j]], g->pts[j]};
+        xr[j] = (x_rec){xyz[(size_t)dim * g->pts[j]], g->pts[j]};
     for (int64_t c = 0; c < total; c++)
         if (g->start[c + 1] - g->start[c] > 1)
-            qsort(g->x + g->start[c], (size_t)(g->start[c + 1] - g->start[c]), sizeof *g->x,
-                  cmp_x);
-    for (int64_t j = 0; j < count; j++)
-        g->pts[j] = g->x[j].i;
+            qsort(xr + g->start[c], (size_t)(g->start[c + 1] - g->start[c]), sizeof *xr, cmp_x);
+    for (int64_t j = 0; j < count; j++) {
+        g->pts[j] = xr[j].i;
+        memcpy(g->co + (size_t)dim * j, xyz + (size_t)dim * xr[j].i, (size_t)dim * sizeof *g->co);
+    }
+    free(xr);
     return 0;
 }
 
@@ -123,10 +127,10 @@ void chk_grid_free(chk_grid *g)
 {
     free(g->start);
     free(g->pts);
-    free(g->x);
+    free(g->co);
     g->start = NULL;
     g->pts = NULL;
-    g->x = NULL;
+    g->co = NULL;
 }
 
 static int64_t clamp_index(const chk_grid *g, int k, double x)
@@ -150,6 +154,8 @@ int chk_grid_ball(const chk_grid *g, const double *c, double radius, chk_visit_f
     double r2 = radius * radius;
     /* the x range, wide enough for the rounding of c +- radius and of d2 */
     double xr = radius * (1.0 + 1e-9) + 4.0 * DBL_EPSILON * fabs(c[0]);
+    const int d = g->dim;
+    const double *co = g->co;
     for (int64_t z = lo[2]; z <= hi[2]; z++)
         for (int64_t y = lo[1]; y <= hi[1]; y++) {
             int64_t row = (z * g->n[1] + y) * g->n[0];
@@ -158,19 +164,18 @@ int chk_grid_ball(const chk_grid *g, const double *c, double radius, chk_visit_f
                 int64_t j = g->start[cc], end = g->start[cc + 1], top = end;
                 while (j < top) {
                     int64_t mid = j + (top - j) / 2;
-                    if (g->x[mid].x < c[0] - xr)
+                    if (co[(size_t)d * mid] < c[0] - xr)
                         j = mid + 1;
                     else
                         top = mid;
                 }
-                for (; j < end && g->x[j].x <= c[0] + xr; j++) {
-                    nof_idx i = g->pts[j];
-                    const double *p = g->xyz + (size_t)g->dim * i;
+                for (; j < end && co[(size_t)d * j] <= c[0] + xr; j++) {
+                    const double *p = co + (size_t)d * j;
                     double d2 = 0.0;
-                    for (int k = 0; k < g->dim; k++)
+                    for (int k = 0; k < d; k++)
                         d2 += (p[k] - c[k]) * (p[k] - c[k]);
                     if (d2 <= r2) {
-                        int rc = visit(ctx, i);
+                        int rc = visit(ctx, g->pts[j]);
                         if (rc)
                             return rc;
                     }

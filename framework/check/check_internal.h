@@ -44,7 +44,7 @@ typedef struct chk_grid {
     int64_t n[3];       /* cells per axis */
     int64_t *start;     /* CSR over cells: points of cell c are pts[start[c]..start[c+1]) */
     nof_idx *pts;       /* each cell's by x */
-    x_rec *x;           /* the same with their x, for the range search */
+    double *co;         /* their coordinates (dim each), so a query scans one array */
 } chk_grid;
 
 /* Grid over the points with use[i] != 0 (use NULL: all). */
