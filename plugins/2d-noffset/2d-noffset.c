@@ -9,7 +9,7 @@
 
 #include "noffset2d_front.h"
 
-enum { P_PROXIMITY, P_ISOTROPY, P_FACING };
+enum { P_PROXIMITY, P_ISOTROPY, P_FACING, P_TILT };
 
 static const nof_param_decl params[] = {
     [P_PROXIMITY] = {"proximity", NOF_PT_REAL, "", .def = 0.5, .min = 0, .max = 10,
@@ -21,6 +21,13 @@ static const nof_param_decl params[] = {
     [P_FACING] = {"facing_angle", NOF_PT_REAL, "deg", .def = 120, .min = 90, .max = 180,
                   .doc = "two fronts face each other (for the proximity test) when their "
                          "normals differ by more than this angle"},
+    [P_TILT] = {"leg_tilt", NOF_PT_REAL, "", .def = 0, .min = 0, .max = 0.9,
+                .doc = "a node between two front edges moves off the normal, forward along "
+                       "the front, by this fraction of the layer's aspect angle "
+                       "atan(thickness / longer edge): the quadrilaterals become "
+                       "parallelograms whose Delaunay diagonal joins their obtuse corners, so "
+                       "no layer triangle is obtuse where the front bends by less than the "
+                       "aspect angle (0.5: the middle of that range; 0: normal offsetting)"},
 };
 
 static int noffset2d_run(const nof_host *h, nof_stage *st, nof_mesh *m)
@@ -29,6 +36,7 @@ static int noffset2d_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     opt.proximity = h->param_real(st, P_PROXIMITY);
     opt.isotropy = h->param_real(st, P_ISOTROPY);
     opt.facing = -cos(h->param_real(st, P_FACING) * M_PI / 180.0);
+    opt.tilt = h->param_real(st, P_TILT);
     return noffset2d_grow(h, st, m, &opt);
 }
 

@@ -753,6 +753,63 @@ static int reserve_scratch(nf *g)
     return 0;
 }
 
+/* The image of a plain node p between o->p and p->q (one image: noffset2d_node_images'
+ * last case) with the shift that is sound for nearly parallel normals. */
+static void sound_image(const double *o, const double *p, const double *q, double h1,
+                        double h2, double img[2])
+{
+    double n1[2], n2[2], s[2];
+    noffset2d_left_normal(o, p, n1);
+    noffset2d_left_normal(p, q, n2);
+    noffset2d_shift_sound(n1, h1, n2, h2, s);
+    img[0] = p[0] + s[0];
+    img[1] = p[1] + s[1];
+}
+
+/* Leans the image of node p (shift s = *img - p, between the front edges o->p and p->q
+ * with thicknesses h1, h2; o or q NULL at a free chain end) forward along the front by
+ * the angle tilt * atan(h / w) of the thinner of its quadrilaterals.  With the legs of a
+ * chain leaning alike, a layer quadrilateral with bend kappa at its nodes has the angles
+ * 90 -+ (tilt - kappa / 2) degrees at one diagonal and 90 +- ... at the other; the
+ * Delaunay diagonal splits the two obtuse corners, and its pieces stay below 90 degrees
+ * while kappa / 2 < tilt and kappa / 2 + tilt < atan(h / w): a margin far above rounding,
+ * where perpendicular legs leave right angles that rounding makes obtuse about every
+ * second time. */
+static void lean_forward(const double *o, const double *p, const double *q, double h1,
+                         double h2, double tilt, double img[2])
+{
+    const double *a = o ? o : p, *b = q ? q : p;
+    double u1[2] = {p[0] - a[0], p[1] - a[1]}, u2[2] = {b[0] - p[0], b[1] - p[1]};
+    if (!o) { /* a chain start: its one edge on both sides */
+        u1[0] = u2[0];
+        u1[1] = u2[1];
+        h1 = h2;
+    } else if (!q) {
+        u2[0] = u1[0];
+        u2[1] = u1[1];
+        h2 = h1;
+    }
+    const double l1 = hypot(u1[0], u1[1]), l2 = hypot(u2[0], u2[1]);
+    if (!(l1 > 0) || !(l2 > 0))
+        return;
+    const double t[2] = {u1[0] / l1 + u2[0] / l2, u1[1] / l1 + u2[1] / l2};
+    const double lt = hypot(t[0], t[1]);
+    if (!(lt > 1e-3)) /* a front folding back: no forward */
+        return;
+    /* along an axis the normal shift is exact and so are the right angles: no lean */
+    if ((u1[0] == 0 && u2[0] == 0) || (u1[1] == 0 && u2[1] == 0))
+        return;
+    const double aspect = fmin(atan2(h1, l1), atan2(h2, l2));
+    /* a bend of the aspect angle or more leaves an obtuse corner whatever the lean: the
+     * lean would only add to it */
+    const double bend = fabs(atan2(u1[0] * u2[1] - u1[1] * u2[0], u1[0] * u2[0] + u1[1] * u2[1]));
+    if (bend >= aspect)
+        return;
+    const double s = hypot(img[0] - p[0], img[1] - p[1]) * tan(tilt * aspect) / lt;
+    img[0] += s * t[0];
+    img[1] += s * t[1];
+}
+
 /* The image of the chain end p of edge ei (at its start when at_start): slid along the
  * wall, or along the edge's normal; a blocked chain end stops its edge. */
 static int chain_end_image(nf *g, int32_t ei, nof_idx p, const wall_slide *ws, int at_start,
@@ -765,8 +822,12 @@ static int chain_end_image(nf *g, int32_t ei, nof_idx p, const wall_slide *ws, i
         img[0][1] = ws->t[1];
     } else if (at_start) {
         noffset2d_node_images(g->pr, NULL, pos(g, e->a), pos(g, e->b), 0, g->eh[ei], 0, img);
+        if (g->opt->tilt > 0) /* a free end leans with its chain; one on a wall cannot */
+            lean_forward(NULL, pos(g, e->a), pos(g, e->b), 0, g->eh[ei], g->opt->tilt, img[0]);
     } else {
         noffset2d_node_images(g->pr, pos(g, e->a), pos(g, e->b), NULL, g->eh[ei], 0, 0, img);
+        if (g->opt->tilt > 0)
+            lean_forward(pos(g, e->a), pos(g, e->b), NULL, g->eh[ei], 0, g->opt->tilt, img[0]);
     }
     if (new_img(g, img[0], p, layer, out))
         return NOF_ENOMEM;
@@ -822,6 +883,12 @@ static int grow_layer(nf *g, int32_t *grown)
             int first = fe->level == 0 && e->level == 0;
             int n = noffset2d_node_images(g->pr, pos(g, fe->a), pos(g, e->a), pos(g, e->b),
                                           g->eh[f], g->eh[ei], first, img);
+            if (n == 1) /* a plain node: the shift that stays sound near parallel normals */
+                sound_image(pos(g, fe->a), pos(g, e->a), pos(g, e->b), g->eh[f], g->eh[ei],
+                            img[0]);
+            if (n == 1 && g->opt->tilt > 0)
+                lean_forward(pos(g, fe->a), pos(g, e->a), pos(g, e->b), g->eh[f], g->eh[ei],
+                             g->opt->tilt, img[0]);
             int32_t k0, k1, km = -1;
             if (new_img(g, img[0], e->a, layer, &k0))
                 return NOF_ENOMEM;
@@ -917,6 +984,11 @@ static int grow_layer(nf *g, int32_t *grown)
         const double *L = pos(g, fe->a), *P = pos(g, e->a), *R = pos(g, e->b);
         const double *lp = g->img[Lp].x, *rp = g->img[Rp].x;
         if (!(g->pr->in_diametral(2, lp, rp, P) < 0)) /* angle L'PR' < pi/2 */
+            continue;
+        /* with leaning legs the pentagon's corner at L or R would keep the lean as an
+         * obtuse angle: merge only where both are at most pi/2 */
+        if (g->opt->tilt > 0 &&
+            (g->pr->in_diametral(2, P, lp, L) > 0 || g->pr->in_diametral(2, P, rp, R) > 0))
             continue;
         if (!(interior_angle(L, P, R) > 0.75 * M_PI))
             continue;

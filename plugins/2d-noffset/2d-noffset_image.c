@@ -11,6 +11,8 @@ void noffset2d_left_normal(const double *a, const double *b, double n[2])
     n[1] = dx / l;
 }
 
+/* s_par by Cramer's rule: exact where the normals agree in a coordinate, but for nearly
+ * parallel normals det(n1, n2) and h1 R90(n2) - h2 R90(n1) are both rounding noise. */
 void noffset2d_shift(const double n1[2], double h1, const double n2[2], double h2,
                      double s[2])
 {
@@ -44,6 +46,53 @@ void noffset2d_shift(const double n1[2], double h1, const double n2[2], double h
     }
     s[0] = (wpar_s[0] + wav * sav[0]) / w;
     s[1] = (wpar_s[1] + wav * sav[1]) / w;
+}
+
+/* The same with s_par in the frame of the normals' bisector nb and its left turn tau:
+ * n1 = c nb + sg tau and n2 = c nb - sg tau give s_par = (h1 + h2) / (2c) nb +
+ * (h1 - h2) / (2 sg) tau, whose tangential part is exactly 0 for h1 = h2. */
+static void shift_symmetric(const double n1[2], double h1, const double n2[2], double h2,
+                            double s[2])
+{
+    double sav[2] = {0.5 * (h1 * n1[0] + h2 * n2[0]), 0.5 * (h1 * n1[1] + h2 * n2[1])};
+    double sav2 = sav[0] * sav[0] + sav[1] * sav[1];
+    double mid[2] = {n1[0] + n2[0], n1[1] + n2[1]}, lm = hypot(mid[0], mid[1]);
+    s[0] = sav[0];
+    s[1] = sav[1];
+    if (!(lm > 1e-12)) /* opposite normals: no bisector (the caller's corner rules) */
+        return;
+    double nb[2] = {mid[0] / lm, mid[1] / lm}, tau[2] = {-nb[1], nb[0]};
+    double c = n1[0] * nb[0] + n1[1] * nb[1], sg = n1[0] * tau[0] + n1[1] * tau[1];
+    double k2 = 4 * sg * sg * c * c; /* det(n1, n2)^2 */
+    double a = (h1 + h2) / (2 * c);
+    /* w_par = k^2 (h1 + h2)^2 / |s_par|^2, which tends to 0 as s_par grows unbounded */
+    double wpar = 0, wpar_s[2] = {0, 0};
+    if (h1 == h2 || sg != 0) {
+        double b = h1 == h2 ? 0 : (h1 - h2) / (2 * sg);
+        wpar = k2 * (h1 + h2) * (h1 + h2) / (a * a + b * b);
+        wpar_s[0] = wpar * (a * nb[0] + b * tau[0]);
+        wpar_s[1] = wpar * (a * nb[1] + b * tau[1]);
+    }
+    double wav = sav2 > 0 && k2 < 1 ? (1 - k2) * (h1 - h2) * (h1 - h2) / sav2 : 0;
+    double w = wpar + wav;
+    if (w > 0) {
+        s[0] = (wpar_s[0] + wav * sav[0]) / w;
+        s[1] = (wpar_s[1] + wav * sav[1]) / w;
+    }
+}
+
+void noffset2d_shift_sound(const double n1[2], double h1, const double n2[2], double h2,
+                           double s[2])
+{
+    /* Cramer's rule where it is sound (it agrees with the symmetric form to 1e-9: it
+     * keeps the growth lines of axis-aligned fronts exact), the symmetric form where
+     * rounding has taken it over */
+    double sc[2], ss[2];
+    noffset2d_shift(n1, h1, n2, h2, sc);
+    shift_symmetric(n1, h1, n2, h2, ss);
+    const int cramer = hypot(sc[0] - ss[0], sc[1] - ss[1]) <= 1e-9 * hypot(ss[0], ss[1]);
+    s[0] = cramer ? sc[0] : ss[0];
+    s[1] = cramer ? sc[1] : ss[1];
 }
 
 int noffset2d_corner_exceeds_270(const nof_predicates *pr, const double *o, const double *p,

@@ -9,6 +9,7 @@ typedef struct noffset2d_options {
     double proximity; /* near-miss distance, as a fraction of the layer thickness */
     double isotropy;  /* a front edge stops when thickness >= isotropy * edge length */
     double facing;    /* cosine below which two fronts count as facing each other */
+    double tilt;      /* legs lean forward by this fraction of the aspect angle */
 } noffset2d_options;
 
 /* Grows the layers of every region of m and publishes points, cells, triangles and the

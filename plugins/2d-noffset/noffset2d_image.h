@@ -22,6 +22,13 @@ void noffset2d_left_normal(const double *a, const double *b, double n[2]);
  * for h1 != h2 and to the parallel-lines solution h n for h1 = h2). */
 void noffset2d_shift(const double n1[2], double h1, const double n2[2], double h2,
                      double s[2]);
+/* The same shift, sound for nearly parallel normals: there Cramer's rule for s_par (what
+ * noffset2d_shift and noffset2d_node_images use) divides rounding noise by rounding noise
+ * and moves a node on a straight front off the axes sideways by up to the thickness; this
+ * one takes s_par in the frame of the normals' bisector instead (its tangential part is
+ * exactly 0 for h1 = h2) wherever the two disagree by more than 1e-9. */
+void noffset2d_shift_sound(const double n1[2], double h1, const double n2[2], double h2,
+                           double s[2]);
 
 /* 1 when the interior angle at p of the front o->p->q (region on the left) exceeds
  * 3 pi / 2, decided exactly (exactly 3 pi / 2 gives 0; a front folding back, the tip of

@@ -452,6 +452,109 @@ static void test_twist_collapses_into_triangles(void **state)
     nof_mesh_free(m);
 }
 
+/* Layer quadrilaterals (cells of 4 points, none on a wall or an input corner) whose
+ * Delaunay diagonal leaves an obtuse triangle (a vertex strictly inside the diametral
+ * circle of the opposite edge), decided exactly; a cocircular one counts when either
+ * diagonal does. */
+static int obtuse_quads(const nof_mesh *m, int *quads)
+{
+    int bad = 0;
+    *quads = 0;
+    for (nof_idx c = 0; c < m->ncell; c++) {
+        nof_idx o = m->cell_off[c];
+        if (m->cell_off[c + 1] - o != 4)
+            continue;
+        const double *v[4];
+        int end = 0;
+        for (int k = 0; k < 4; k++) {
+            nof_idx p = m->cell_verts[o + k];
+            v[k] = &m->xyz[2 * p];
+            end |= (m->pflags[p] & NOF_PF_INPUT) ||
+                   (m->layer[p] > 0 && (m->pflags[p] & NOF_PF_BOUNDARY));
+        }
+        if (end)
+            continue;
+        (*quads)++;
+        /* the Delaunay diagonal: v0-v2 unless v3 is inside the circle of v0 v1 v2 */
+        double in = P()->incircle(v[0], v[1], v[2], v[3]);
+        if (P()->orient2d(v[0], v[1], v[2]) < 0)
+            in = -in;
+        int obtuse[2] = {0, 0};
+        for (int d = 0; d < 2; d++) /* diagonal v[d]-v[d+2] */
+            for (int t = 0; t < 2; t++) {
+                const double *tri[3] = {v[d], v[(d + 1 + 2 * t) % 4], v[(d + 2) % 4]};
+                for (int j = 0; j < 3; j++)
+                    obtuse[d] |= P()->in_diametral(2, tri[(j + 1) % 3], tri[(j + 2) % 3], tri[j]) > 0;
+            }
+        bad += in > 0 ? obtuse[1] : in < 0 ? obtuse[0] : obtuse[0] || obtuse[1];
+    }
+    return bad;
+}
+
+/* leg_tilt: on a straight front off the axes (a rectangle turned by 0.4 rad) the
+ * perpendicular legs of normal offsetting make right angles that rounding turns obtuse
+ * about every second time, and on a bent front (a 16-gon island, 22.5 degrees at its
+ * corners, layers of aspect angle 28 degrees) every trapezoid keeps one obtuse corner;
+ * leaning the
+ * legs by half the aspect angle leaves no layer quadrilateral (away from walls and input
+ * corners) whose Delaunay diagonal makes an obtuse triangle, and the layers stay valid and
+ * conforming. */
+static void test_leg_tilt_no_obtuse_quads(void **state)
+{
+    (void)state;
+    const char *strip = "{\"global\": {\"hloc\": 0.01, \"factor\": 1.3, \"maxlevel\": 8,"
+                        " \"terminateline\": 100, \"hglob\": 0.2},"
+                        " \"interfaces\": [{\"boundary\": \"base\", \"sides\": [\"bulk\"]}]}";
+    const char *ring = "{\"global\": {\"hloc\": 0.05, \"factor\": 1.2, \"maxlevel\": 5,"
+                       " \"terminateline\": 100, \"hglob\": 0.3},"
+                       " \"interfaces\": [{\"boundary\": \"iface\", \"sides\": [\"outside\"]}]}";
+    double v[16][2];
+    for (int i = 0; i < 16; i++) {
+        v[i][0] = 0.7 * cos(2 * M_PI * (i + 0.3) / 16);
+        v[i][1] = 0.7 * sin(2 * M_PI * (i + 0.3) / 16);
+    }
+    for (int shape = 0; shape < 2; shape++) {
+        int bad[2], quads[2];
+        for (int t = 0; t < 2; t++) {
+            nof_idx corner[16];
+            nof_mesh *m = shape ? island((const double (*)[2])v, 16, 3, corner)
+                                : rectangle(4, 2, 20, 8);
+            if (!shape) { /* turned by 0.4 rad about the origin, seed included */
+                const double c = cos(0.4), s = sin(0.4);
+                for (nof_idx i = 0; i < m->np; i++) {
+                    double *x = &m->xyz[2 * i], x0 = x[0];
+                    x[0] = c * x0 - s * x[1];
+                    x[1] = s * x0 + c * x[1];
+                }
+                double *x = m->seed_xyz, x0 = x[0];
+                x[0] = c * x0 - s * x[1];
+                x[1] = s * x0 + c * x[1];
+            }
+            const char *sizing = shape ? ring : strip;
+            nof_mesh *g = nof_mesh_clone(m);
+            int rc;
+            nof_stage *st = tu_run(nof_plugin_entry(), m, t ? "{\"leg_tilt\": 0.5}" : NULL,
+                                   sizing, &rc);
+            nof_stage_destroy(st);
+            assert_int_equal(rc, 0);
+            bad[t] = obtuse_quads(m, &quads[t]);
+            assert_true(quads[t] > 100);
+            const nof_plugin *tri = tu_load("2d-triangulation");
+            assert_non_null(tri);
+            st = tu_run(tri, m, NULL, sizing, &rc);
+            nof_stage_destroy(st);
+            assert_int_equal(rc, 0);
+            assert_true(tu_valid_conforming(m, g));
+            nof_mesh_free(g);
+            nof_mesh_free(m);
+        }
+        fprintf(stderr, "shape %d: obtuse quadrilaterals %d of %d upright, %d of %d leaning\n",
+                shape, bad[0], quads[0], bad[1], quads[1]);
+        assert_true(bad[0] > quads[0] / 10);
+        assert_int_equal(bad[1], 0);
+    }
+}
+
 static void test_terminateline_pentagons(void **state)
 {
     (void)state;
@@ -752,6 +855,7 @@ int main(void)
         cmocka_unit_test(test_corner_beyond_270_gets_two_images),
         cmocka_unit_test(test_twist_collapses_into_triangles),
         cmocka_unit_test(test_terminateline_pentagons),
+        cmocka_unit_test(test_leg_tilt_no_obtuse_quads),
         cmocka_unit_test(test_head_on_collision_in_thin_channel),
         cmocka_unit_test(test_subdivide_transition),
         cmocka_unit_test(test_slit_grows_on_both_sides),
