@@ -27,13 +27,50 @@ typedef struct view {
     double x0, y0, x1, y1, k;
 } view;
 
-/* "%.3f,%.3f" of the point in picture coordinates */
-static void pt(io_wbuf *w, const view *v, const double *x)
+/* "%.3f,%.3f" of every point in picture coordinates, formatted once (a point is a
+ * vertex of about six triangles): point i is text[off[i] .. off[i + 1]). */
+typedef struct pt_text {
+    char *text;
+    size_t *off;
+} pt_text;
+
+static int pt_text_build(pt_text *t, const nof_mesh *m, const view *v)
 {
-    char *p = io_fmt_f3(io_wbuf_room(w), (x[0] - v->x0) * v->k);
-    *p++ = ',';
-    w->p = p;
-    w->p = io_fmt_f3(io_wbuf_room(w), (v->y1 - x[1]) * v->k);
+    size_t cap = ((size_t)m->np + 1) * 32 + 2 * IO_WBUF_ROOM, len = 0;
+    t->text = malloc(cap);
+    t->off = malloc(((size_t)m->np + 1) * sizeof *t->off);
+    if (!t->text || !t->off)
+        return NOF_ENOMEM;
+    t->off[0] = 0;
+    for (nof_idx i = 0; i < m->np; i++) {
+        if (cap - len < 2 * IO_WBUF_ROOM) { /* far-away points: long numbers */
+            char *g = realloc(t->text, 2 * cap);
+            if (!g)
+                return NOF_ENOMEM;
+            t->text = g;
+            cap *= 2;
+        }
+        const double *x = m->xyz + 2 * (size_t)i;
+        char *p = io_fmt_f3(t->text + len, (x[0] - v->x0) * v->k);
+        *p++ = ',';
+        p = io_fmt_f3(p, (v->y1 - x[1]) * v->k);
+        len = (size_t)(p - t->text);
+        t->off[i + 1] = len;
+    }
+    return 0;
+}
+
+static void pt(io_wbuf *w, const pt_text *t, nof_idx i)
+{
+    size_t n = t->off[i + 1] - t->off[i];
+    if (n > IO_WBUF_ROOM) { /* two numbers of hundreds of digits */
+        io_wbuf_flush(w);
+        fwrite(t->text + t->off[i], 1, n, w->f);
+        return;
+    }
+    char *p = io_wbuf_room(w);
+    memcpy(p, t->text + t->off[i], n);
+    w->p = p + n;
 }
 
 static int visible(const nof_mesh *m, const view *v, const nof_idx *vs, int n)
@@ -84,11 +121,15 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
         return rc;
     }
     io_wbuf *w = malloc(sizeof *w);
-    if (!w || (rc = io_out_open(&out, path, err))) {
+    pt_text txt = {NULL, NULL};
+    if (!w || pt_text_build(&txt, m, &v) || (rc = io_out_open(&out, path, err))) {
+        int oom = !w || !txt.text || !txt.off || rc == 0;
         free(w);
+        free(txt.text);
+        free(txt.off);
         io_names_free(&nm);
         io_cells_free(&c);
-        return w ? rc : nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path);
+        return oom ? nof_error_set(err, NOF_ENOMEM, "%s: out of memory", path) : rc;
     }
     FILE *f = out.f;
     io_wbuf_init(w, f);
@@ -114,7 +155,7 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
             for (nof_idx k = c.off[e]; k < c.off[e + 1]; k++) {
                 if (k > c.off[e])
                     io_wbuf_char(w, ' ');
-                pt(w, &v, m->xyz + 2 * (size_t)c.verts[k]);
+                pt(w, &txt, c.verts[k]);
             }
             io_wbuf_str(w, "\"/>\n");
         }
@@ -134,9 +175,9 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
             if (c.tag[e] != nm.bnd_marker[b] || !visible(m, &v, c.verts + c.off[e], 2))
                 continue;
             io_wbuf_str(w, "<polyline points=\"");
-            pt(w, &v, m->xyz + 2 * (size_t)c.verts[c.off[e]]);
+            pt(w, &txt, c.verts[c.off[e]]);
             io_wbuf_char(w, ' ');
-            pt(w, &v, m->xyz + 2 * (size_t)c.verts[c.off[e] + 1]);
+            pt(w, &txt, c.verts[c.off[e] + 1]);
             io_wbuf_str(w, "\"/>\n");
         }
         io_wbuf_flush(w);
@@ -156,6 +197,8 @@ int io_write_svg(const nof_mesh *m, const char *path, const nof_write_options *o
     }
     fprintf(f, "</svg>\n");
     free(w);
+    free(txt.text);
+    free(txt.off);
     io_names_free(&nm);
     io_cells_free(&c);
     return io_out_commit(&out, 1, err);
