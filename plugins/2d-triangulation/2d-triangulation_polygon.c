@@ -577,6 +577,20 @@ int triangulation2d_domain(const nof_predicates *p, const nof_dt2_api *kernel, c
 {
     if (kernel && off[nloops] - off[0] >= TRIANGULATION2D_CDT_MIN)
         return domain_cdt(kernel, xy, ids, off, nloops, out);
+    if (nloops == 1) { /* a layer cell: mostly a strictly convex quadrilateral */
+        ctx q = {.p = p, .xy = xy};
+        const nof_idx *v = ids + off[0];
+        int32_t n = off[1] - off[0];
+        /* what the cutting below does with it when no vertex is reflex or nearly
+         * straight, without its box index: the convex piece's Delaunay triangulation */
+        int convex = n >= 3 && loop_orientation(&q, v, n) > 0;
+        for (int32_t r = 0; r < n && convex; r++) {
+            const double *a = X(&q, v[(r + n - 1) % n]), *b = X(&q, v[r]), *d = X(&q, v[(r + 1) % n]);
+            convex = p->orient2d(a, b, d) > 0 && (n == 3 || !nearly_straight(a, b, d));
+        }
+        if (convex)
+            return emit_convex(&q, v, n, out);
+    }
     ctx c;
     memset(&c, 0, sizeof c);
     c.p = p;
