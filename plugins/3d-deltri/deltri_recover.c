@@ -46,6 +46,8 @@ typedef struct deltri {
     nof_idx np0; /* input points; the box corners follow them in the triangulation */
     split_rec *sp; /* edges to bisect in this pass */
     nof_idx nsp, sp_cap;
+    struct strip_key *strips; /* strips whose cross edges are all bisected in this pass */
+    nof_idx nstrips, strips_cap;
     int use_hglob;
     /* points whose volume gets a region: the region points, or one point per element of a
      * mesh without them */
@@ -196,6 +198,93 @@ static int queue_split(deltri *d, nof_idx a, nof_idx b)
     return 0;
 }
 
+/* A strip of an extruded facet (3d-surface's exact strips): the two lines parallel to the
+ * axis that its triangles' vertices lie on, by their other two coordinates.  Each strip is
+ * exactly planar, neighbouring strips are not.  Bisecting one cross edge alone would put a
+ * triangle across three lines, a fold on every side, and each repair of those makes more;
+ * bisecting every cross edge of the strip instead puts all midpoints on one new line (the
+ * same rounded midpoint of the two lines' coordinates), so the strip becomes two exact
+ * strips. */
+typedef struct strip_key {
+    int axis;
+    double l0[2], l1[2]; /* the lines' coordinates (axis+1, axis+2), l0 < l1 */
+} strip_key;
+
+static int cmp_strip(const void *x, const void *y)
+{
+    const strip_key *p = x, *q = y;
+    if (p->axis != q->axis)
+        return p->axis < q->axis ? -1 : 1;
+    const double *u = p->l0, *v = q->l0;
+    for (int k = 0; k < 4; k++) {
+        double a = k < 2 ? u[k] : p->l1[k - 2], b = k < 2 ? v[k] : q->l1[k - 2];
+        if (a != b)
+            return a < b ? -1 : 1;
+    }
+    return 0;
+}
+
+/* Do points a and b have the same coordinates other than axis? */
+static int same_line(const double *a, const double *b, int axis)
+{
+    return a[(axis + 1) % 3] == b[(axis + 1) % 3] && a[(axis + 2) % 3] == b[(axis + 2) % 3];
+}
+
+/* 1 when triangle t is a strip triangle (two vertices on one line parallel to an axis, the
+ * third on another, the plane through them perpendicular to no axis), with its strip. */
+static int strip_of(const deltri *d, const nof_idx *t, strip_key *key)
+{
+    const double *p[3] = {P(d, t[0]), P(d, t[1]), P(d, t[2])};
+    for (int axis = 0; axis < 3; axis++)
+        for (int k = 0; k < 3; k++) {
+            const double *a = p[k], *b = p[(k + 1) % 3], *c = p[(k + 2) % 3];
+            int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            if (!same_line(a, b, axis) || c[u] == a[u] || c[v] == a[v])
+                continue;
+            int lt = a[u] < c[u] || (a[u] == c[u] && a[v] < c[v]);
+            const double *lo = lt ? a : c, *hi = lt ? c : a;
+            *key = (strip_key){axis, {lo[u], lo[v]}, {hi[u], hi[v]}};
+            return 1;
+        }
+    return 0;
+}
+
+/* Queues edge k of surface triangle `tri` for bisection, and the whole strip when it is a
+ * cross edge of a strip triangle. */
+static int queue_triangle_split(deltri *d, nof_idx tri, int k)
+{
+    const nof_idx *t = d->s.tri + 3 * tri;
+    strip_key key;
+    if (strip_of(d, t, &key) && !same_line(P(d, t[k]), P(d, t[(k + 1) % 3]), key.axis)) {
+        if (nof_array_reserve((void **)&d->strips, &d->strips_cap, d->nstrips + 1,
+                              sizeof *d->strips))
+            return d->h->fail(d->st, NOF_ENOMEM, "out of memory");
+        d->strips[d->nstrips++] = key;
+    }
+    return queue_split(d, t[k], t[(k + 1) % 3]);
+}
+
+/* Queues the cross edges of every triangle of the strips queued in this pass. */
+static int queue_strip_splits(deltri *d)
+{
+    if (!d->nstrips)
+        return 0;
+    qsort(d->strips, (size_t)d->nstrips, sizeof *d->strips, cmp_strip);
+    for (nof_idx i = 0; i < d->s.n; i++) {
+        const nof_idx *t = d->s.tri + 3 * i;
+        strip_key key;
+        if (!strip_of(d, t, &key) ||
+            !bsearch(&key, d->strips, (size_t)d->nstrips, sizeof key, cmp_strip))
+            continue;
+        for (int k = 0; k < 3; k++)
+            if (!same_line(P(d, t[k]), P(d, t[(k + 1) % 3]), key.axis) &&
+                queue_split(d, t[k], t[(k + 1) % 3]))
+                return NOF_ENOMEM;
+    }
+    d->nstrips = 0;
+    return 0;
+}
+
 static int cmp_split(const void *x, const void *y)
 {
     const split_rec *p = x, *q = y;
@@ -314,9 +403,19 @@ static int exact_midpoint(const double *a, const double *b)
 static int split_edge_of(const deltri *d, const nof_idx *t, int longest)
 {
     const double *p = P(d, t[longest]), *q = P(d, t[(longest + 1) % 3]);
+    double l = dist2(p, q);
+    strip_key key;
+    if (strip_of(d, t, &key)) {
+        /* the edge along a line keeps both strips (a cross edge splits the whole strip) */
+        for (int k = 0; k < 3; k++) {
+            const double *a = P(d, t[k]), *b = P(d, t[(k + 1) % 3]);
+            if (same_line(a, b, key.axis) && dist2(a, b) >= 0.25 * l)
+                return k;
+        }
+        return longest;
+    }
     if (exact_midpoint(p, q))
         return longest;
-    double l = dist2(p, q);
     int best = longest;
     double bl = -1;
     for (int k = 0; k < 3; k++) {
@@ -528,7 +627,14 @@ static int fold_pass(deltri *d, int *changed)
          * BMCDT all the same) */
         if ((dirty(d, e[i].a) || dirty(d, e[i].b)) && flippable(d, e, i, j) != 2 &&
             !edge_ok(d, e[i].a, e[i].b, &rc) && !rc) {
-            rc = queue_split(d, e[i].a, e[i].b);
+            for (size_t q = i; q < j && !rc; q++) {
+                const nof_idx *t = d->s.tri + 3 * e[q].tri;
+                int k = 0;
+                while (!((t[k] == e[i].a || t[k] == e[i].b) &&
+                         (t[(k + 1) % 3] == e[i].a || t[(k + 1) % 3] == e[i].b)))
+                    k++;
+                rc = queue_triangle_split(d, e[q].tri, k);
+            }
             *changed = 1;
         }
         i = j;
@@ -573,9 +679,11 @@ static int recover(deltri *d)
                 return d->h->fail(d->st, rc, "%s", d->h->dt3->error(d->dt));
             if (!too_long)
                 k = split_edge_of(d, t, k);
-            rc = queue_split(d, t[k], t[(k + 1) % 3]);
+            rc = queue_triangle_split(d, i, k);
             changed = 1;
         }
+        if (!rc && changed && queue_strip_splits(d))
+            rc = d->h->fail(d->st, NOF_ENOMEM, "out of memory");
         nof_idx id0 = d->h->dt3->npoints(d->dt);
         if (!rc && changed)
             rc = apply_splits(d);
@@ -925,6 +1033,7 @@ out:
     free(d.s.flags);
     free(d.s.hmax);
     free(d.sp);
+    free(d.strips);
     free(d.near_new);
     h->dt3->destroy(dt);
     return rc;
