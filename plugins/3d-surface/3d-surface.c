@@ -103,6 +103,7 @@ typedef struct surf {
     nof_idx ne;
     incidence *inc;
     nof_idx ninc;
+    incidence *inc_by_edge; /* the incidences in edge order (s->inc is re-sorted by facet) */
     nof_idx *pts;
     nof_idx npts, pts_cap;
     double edge_cap; /* largest spacing of the edge being discretised (strip lines) */
@@ -824,6 +825,54 @@ static int strip_cross_points(surf *s, plc_edge *e, const facet *F)
     return 0;
 }
 
+/* ---- acute edges between strips and flat facets ---- */
+
+/* Unit vector at PLC edge e perpendicular to it, in the plane of the facet incidence `in`,
+ * pointing into the facet (towards its triangle's third vertex); 0 when the facet lies on
+ * both sides of the edge. */
+static int into_facet(const surf *s, const plc_edge *e, const incidence *in, double *u)
+{
+    if (in->third == NOF_NONE)
+        return 0;
+    double d[3], t[3];
+    sub3(X(s, e->b), X(s, e->a), d);
+    sub3(X(s, in->third), X(s, e->a), t);
+    double dd = dot3(d, d), td = dot3(t, d) / dd;
+    for (int k = 0; k < 3; k++)
+        u[k] = d[k] == 0 ? t[k] : t[k] - td * d[k]; /* exact zeros stay (axis-aligned edges) */
+    double l = sqrt(dot3(u, u));
+    if (!(l > 0))
+        return 0;
+    for (int k = 0; k < 3; k++)
+        u[k] /= l;
+    return 1;
+}
+
+/* The cosine of the angle between the strip facet of incidence `fs` along edge e (e on one
+ * of its lines) and the facet of incidence `g`; -2 when the pair does not apply.  A
+ * positive value is an acute wedge, where the equatorial spheres of the two facets'
+ * triangles at e reach across to the other facet. */
+static double acute_cos(const surf *s, const plc_edge *e, const incidence *fs, const incidence *g)
+{
+    const facet *F = s->f + fs->facet, *G = s->f + g->facet;
+    double uf[3], ug[3];
+    if (!F->strip || G->strip || fs->facet == g->facet ||
+        !nof3d_strip_long_edge(&F->shape, X(s, e->a), X(s, e->b)) ||
+        !into_facet(s, e, fs, uf) || !into_facet(s, e, g, ug))
+        return -2;
+    return dot3(uf, ug);
+}
+
+/* The largest spacing along an edge on a strip line at an acute wedge of angle t with a
+ * flat facet, for strips of width w: the flat facet gets a row of points at distance w
+ * (facet_acute_rows), and the triangles between the edge and that row, of length l along
+ * the edge, keep the next strip line out of their equatorial spheres when
+ * l < 2 w sqrt(1 - cos t) (and the row out of the strip triangles' alike). */
+static double acute_spacing(double w, double cos_t)
+{
+    return 0.9 * 2 * w * sqrt(1 - cos_t);
+}
+
 static int discretise_edges(surf *s)
 {
     for (nof_idx i = 0, q = 0; i < s->ne; i++) {
@@ -831,14 +880,21 @@ static int discretise_edges(surf *s)
         /* the incidences are in edge order here: strip facets at this edge */
         const facet *cross = NULL;
         s->edge_cap = HUGE_VAL;
+        nof_idx q0 = q;
         for (; q < s->ninc && s->inc[q].edge == i; q++) {
             const facet *F = s->f + s->inc[q].facet;
             if (!F->strip)
                 continue;
             if (nof3d_strip_cross_edge(&F->shape, X(s, e->a), X(s, e->b)))
                 cross = F;
-            else if (nof3d_strip_long_edge(&F->shape, X(s, e->a), X(s, e->b)))
+            else if (nof3d_strip_long_edge(&F->shape, X(s, e->a), X(s, e->b))) {
                 s->edge_cap = fmin(s->edge_cap, F->strip_s);
+                for (nof_idx g = q0; g < s->ninc && s->inc[g].edge == i; g++) {
+                    double c = acute_cos(s, e, s->inc + q, s->inc + g);
+                    if (c > 0)
+                        s->edge_cap = fmin(s->edge_cap, acute_spacing(F->strip_w, c));
+                }
+            }
         }
         if (cross) {
             int rc = strip_cross_points(s, e, cross);
@@ -1243,6 +1299,73 @@ static int facet_output(facet_work *w, nof_idx **out, nof_idx *nout, nof_idx *ca
     return 0;
 }
 
+
+/* The first incidence of edge `edge` in s->inc_by_edge. */
+static nof_idx inc_lower_bound(const surf *s, nof_idx edge)
+{
+    nof_idx lo = 0, hi = s->ninc;
+    while (lo < hi) {
+        nof_idx mid = lo + (hi - lo) / 2;
+        if (s->inc_by_edge[mid].edge < edge)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* A flat facet at an acute wedge with a strip facet: a row of points at the strip width
+ * from the common edge, one beside each edge point, so that the triangles on both sides of
+ * the edge have matching widths (each one's equatorial sphere then holds none of the other
+ * facet's points, whatever the angle). */
+static int facet_acute_rows(facet_work *w, const incidence *inc, nof_idx ninc)
+{
+    surf *s = w->s;
+    const nof_dt2_api *k = s->h->dt2;
+    for (nof_idx i = 0; i < ninc; i++) {
+        const plc_edge *e = s->e + inc[i].edge;
+        double width = HUGE_VAL, ug[3];
+        nof_idx added = 0;
+        for (nof_idx q = inc_lower_bound(s, inc[i].edge); q < s->ninc &&
+             s->inc_by_edge[q].edge == inc[i].edge; q++)
+            if (acute_cos(s, e, s->inc_by_edge + q, inc + i) > 0)
+                width = fmin(width, s->f[s->inc_by_edge[q].facet].strip_w);
+        if (width == HUGE_VAL || !into_facet(s, e, inc + i, ug))
+            continue;
+        for (nof_idx q = 0; q <= e->n + 1; q++) {
+            nof_idx id = q == 0 ? e->a : q <= e->n ? s->pts[e->off + q - 1] : e->b;
+            double x[3], xy[2];
+            for (int c = 0; c < 3; c++)
+                x[c] = ug[c] == 0 ? X(s, id)[c] : X(s, id)[c] + width * ug[c];
+            to2d(&w->fr, x, xy);
+            /* start the walk at the edge's sub-segment next to the point */
+            nof_idx v = local_of(w, id), t = NOF_NONE;
+            nof_idx nb = local_of(w, q <= e->n ? (q < e->n ? s->pts[e->off + q] : e->b)
+                                                : s->pts[e->off + e->n - 1]);
+            if (e->n == 0)
+                nb = local_of(w, id == e->a ? e->b : e->a);
+            if (v != NOF_NONE && nb != NOF_NONE) {
+                nof_idx he = k->find_edge(w->dt, v, nb);
+                if (he != NOF_NONE)
+                    t = k->tri_label(w->dt, he / 3) == INSIDE ? he / 3 : k->neighbor(w->dt, he) / 3;
+            }
+            if (t == NOF_NONE || k->is_infinite(w->dt, t))
+                continue;
+            int rc = 0;
+            if (insertable(w, t, xy, 1, &rc)) {
+                if ((rc = insert_at(w, t, xy)))
+                    return rc;
+                added++;
+            } else if (rc)
+                return fw_fail(w, rc, "a row at an acute edge");
+        }
+        s->h->log(s->st, NOF_LOG_DEBUG, "facet %d: %d of %d row points at the acute edge (%d, "
+                  "%d), %g from it", (int)w->F->id, (int)added, (int)e->n + 2, (int)e->a,
+                  (int)e->b, width);
+    }
+    return 0;
+}
+
 /* Extruded facets (surface_strips.h): the shape of each, its size (the smallest of the
  * size function at its vertices and input triangles' centroids), and per shape the number
  * of strips, so that every facet of one shape and both ends of each agree. */
@@ -1473,8 +1596,12 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     if (!rc)
         rc = discretise_edges(&s);
     nof_idx nedgepts = s.npts;
-    if (!rc)
+    if (!rc && !(s.inc_by_edge = malloc((size_t)(s.ninc ? s.ninc : 1) * sizeof *s.inc)))
+        rc = h->fail(st, NOF_ENOMEM, "out of memory");
+    if (!rc) {
+        memcpy(s.inc_by_edge, s.inc, (size_t)s.ninc * sizeof *s.inc);
         qsort(s.inc, (size_t)s.ninc, sizeof *s.inc, cmp_inc_facet);
+    }
     for (nof_idx fi = 0, i0 = 0; fi < s.nf && !rc; fi++) {
         nof_idx i1 = i0;
         while (i1 < s.ninc && s.inc[i1].facet == fi)
@@ -1495,6 +1622,8 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
             continue;
         }
         rc = facet_cdt(&w, s.inc + i0, i1 - i0);
+        if (!rc)
+            rc = facet_acute_rows(&w, s.inc + i0, i1 - i0);
         if (!rc)
             rc = facet_refine(&w);
         if (!rc)
@@ -1545,6 +1674,7 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     free(s.pr);
     free(s.e);
     free(s.inc);
+    free(s.inc_by_edge);
     free(s.pts);
     free(s.mark);
     free(out);

@@ -31,13 +31,14 @@ if [ ! -x /usr/bin/python3 ] || [ ! -f "$shared/tools/verify/verify.py" ] ||
 fi
 # Known failures (issue 8), by case number; each still runs, with a budget of 2 s (a
 # passing case takes at most 0.5 s of CPU), and is reported as XFAIL, or as XPASS once it
-# passes (then remove it here).  Last survey: 01:30 UTC 2026-12-14, 15 of 200, all with
-# facets that are not axis-parallel (the exact strips of 3d-surface took 49 of the first
-# 63 off this list): 14 hangs where 3d-deltri's or 3d-bmcdt's repairs on a sloped facet
-# must split off its exact planes (surface points of a neighbouring facet, or refinement
-# points, too close to a strip: bisection along the strip lines cannot clear them), and
-# gen-23, a midpoint of a recovery split that coincides with an existing point.
-xfail_hang="8 17 23 32 52 62 77 83 92 95 131 137 143 185 191"
+# passes (then remove it here).  Last survey: 04:00 UTC 2026-12-14, 9 of 200, all with
+# facets that are not axis-parallel: 8 hang where two strip facets meet at an acute
+# wedge (the tips of star prisms, the liner of a trench with sloped walls), where
+# bisection on both sides cannot separate their equatorial spheres, and gen-23, where
+# a cap edge meets a layer interface at a tiny angle and its bisections run into a vertex
+# (a midpoint then coincides with a point).  Whole-strip splits in the recovery and the
+# rows at acute strip/flat wedges in 3d-surface took 6 off this list (15 before).
+xfail_hang="23 32 62 83 131 137 143 185 191"
 tmp=$(mktemp -d)
 if [ -n "${NOF_E2E_3D_KEEP:-}" ]; then echo "work folder: $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
 if [ -n "${NOF_E2E_3D_SNAPSHOT:-}" ]; then
