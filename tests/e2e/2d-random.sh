@@ -7,8 +7,12 @@
 #   - pass the independent verifier (../shared/tools/verify/verify.py) with no
 #     negative Box coupling,
 #   - leave nothing unrefined in 2d-refine (edge lengths, angles) within its budget,
-#   - have no angle above the sidecar's global maxangle away from input corners.
-# It prints the median first-layer anisotropy and the fraction of front edges kept.
+#   - have no angle above the sidecar's global maxangle away from input corners,
+#   - have no angle in silicon above the pipeline's Silicon caps of 2d-refine
+#     (material_maxangle, layer_maxangle) away from input corners.
+# It prints the median first-layer anisotropy, the fraction of front edges kept and the
+# obtuse triangles in silicon (exact count of the check; those whose obtuse angle is at an
+# input corner separately, from 2d-refine's report).
 #   NOF_E2E_2D_COUNT  number of geometries (default 500; 50 with NOF_TEST_QUICK)
 #   NOF_E2E_2D_FIRST  first geometry number (default 0): a failing case is gen-<k>
 #   NOF_E2E_2D_KEEP   keep the work folder (its path is printed)
@@ -33,23 +37,44 @@ if [ -n "${NOF_E2E_2D_SNAPSHOT:-}" ]; then
 fi
 . "$top/tests/e2e/random-cases.shlib"
 random_cases 2d-random "$top/pipelines/2d-noffset.json" "$first" "$N" "$tmp"
-/usr/bin/python3 - "$tmp" "$first" "$N" "$verify" <<'EOF' || fail=$((fail + 1))
+/usr/bin/python3 - "$tmp" "$first" "$N" "$verify" "$top/pipelines/2d-noffset.json" <<'EOF' || fail=$((fail + 1))
 import contextlib, io, json, os, statistics, sys
-tmp, first, n, vdir = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+tmp, first, n, vdir, pipe = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4], sys.argv[5]
 sys.path.insert(0, vdir)
 import verify  # the independent verifier, run in this one process for all meshes
 import meshio
 import numpy as np
 
 
-def largest_angle_off_corners(msh, poly):
-    """Largest triangle angle (degrees) over triangles without an input vertex."""
+def silicon_cap(pipe):
+    """The pipeline's largest Silicon cap of 2d-refine (material and layers), or None."""
+    caps = []
+    for st in json.load(open(pipe))["stages"]:
+        if st["plugin"] != "2d-refine":
+            continue
+        for key in ("material_maxangle", "layer_maxangle"):
+            spec = st.get("params", {}).get(key, "")
+            vals = [float(v.split("=")[1]) for v in spec.replace(";", ",").split(",")
+                    if v.split("=")[0].strip() == "Silicon"]
+            if not vals:
+                return None
+            caps.append(min(vals))
+    return max(caps) if caps else None
+
+
+def largest_angle_off_corners(msh, poly, regions=None):
+    """Largest triangle angle (degrees) over triangles without an input vertex (of the
+    regions with these ids, when given)."""
     lines = [l.split() for l in open(poly) if l.strip() and not l.startswith("#")]
     nv = int(lines[0][0])
     corners = {(float(l[1]), float(l[2])) for l in lines[1:1 + nv]}
     m = meshio.read(msh)
     P = m.points[:, :2]
     T = np.concatenate([c.data for c in m.cells if c.type == "triangle"])
+    if regions is not None:
+        R = np.concatenate([d for c, d in zip(m.cells, m.cell_data["gmsh:physical"])
+                            if c.type == "triangle"])
+        T = T[np.isin(R, list(regions))]
     at_corner = np.array([(x, y) in corners for x, y in P])
     T = T[~at_corner[T].any(axis=1)]
     a, b, c = P[T[:, 0]], P[T[:, 1]], P[T[:, 2]]
@@ -62,6 +87,8 @@ def largest_angle_off_corners(msh, poly):
 
 
 bad, aniso, kept, points, angles = 0, [], [], [], []
+si_cap = silicon_cap(pipe)
+si_obtuse, si_triangles, si_at_corners, si_zero, si_cases = 0, 0, 0, 0, 0
 for k in range(first, first + n):
     msh, rep = f"{tmp}/gen-{k}.msh", f"{tmp}/gen-{k}.report.json"
     if not os.path.exists(msh):
@@ -87,6 +114,22 @@ for k in range(first, first + n):
     if worst > limit + 1e-6:
         print(f"FAIL gen-{k}: largest angle {worst:.2f} > maxangle {limit} away from input corners")
         bad += 1
+    rj = json.load(open(rep))
+    si = [r for r in rj["check"]["box"]["regions"] if r.get("material") == "Silicon"]
+    if si:
+        si_cases += 1
+        o = sum(r["obtuse"] for r in si)
+        si_obtuse += o
+        si_triangles += sum(r["elements"] for r in si)
+        si_zero += o == 0
+        si_at_corners += sum(fig.get("2d-refine", {}).get(f"obtuse_at_input_corners.{r['name']}", 0)
+                             for r in si)
+        if si_cap is not None:
+            worst_si = largest_angle_off_corners(msh, f"{tmp}/gen-{k}.poly", {r["region"] for r in si})
+            if worst_si > si_cap + 1e-6:
+                print(f"FAIL gen-{k}: largest angle in silicon {worst_si:.2f} > its cap {si_cap} "
+                      f"away from input corners")
+                bad += 1
     b = fig.get("2d-bmcdt", {})
     if b.get("front_edges"):
         kept.append(b["front_edges_kept_fraction"])
@@ -109,7 +152,9 @@ med = lambda v: statistics.median(v) if v else float("nan")
 print(f"verified {n} meshes: {bad} failed; median points {med(points):.0f}; first-layer |e|/h "
       f"median {med(aniso):.3g} (p10 {sorted(aniso)[len(aniso) // 10] if aniso else float('nan'):.3g}); "
       f"front edges kept: median {med(kept):.3f}, min {min(kept) if kept else float('nan'):.3f}; "
-      f"largest angle off input corners: max {max(angles) if angles else float('nan'):.1f}")
+      f"largest angle off input corners: max {max(angles) if angles else float('nan'):.1f}; "
+      f"obtuse in silicon: {si_obtuse} of {si_triangles} triangles ({si_at_corners} at input "
+      f"corners), none in {si_zero} of {si_cases} meshes")
 sys.exit(1 if bad else 0)
 EOF
 if [ "$fail" -ne 0 ]; then
