@@ -800,8 +800,9 @@ static void lean_forward(const double *o, const double *p, const double *q, doub
     if ((u1[0] == 0 && u2[0] == 0) || (u1[1] == 0 && u2[1] == 0))
         return;
     const double aspect = fmin(atan2(h1, l1), atan2(h2, l2));
-    /* a bend of the aspect angle or more leaves an obtuse corner whatever the lean: the
-     * lean would only add to it */
+    /* a bend of the aspect angle or more leaves an obtuse corner whatever the lean (the
+     * randomized suite has fewer obtuse triangles when such nodes keep their legs upright
+     * than when they lean up to twice the aspect angle) */
     const double bend = fabs(atan2(u1[0] * u2[1] - u1[1] * u2[0], u1[0] * u2[0] + u1[1] * u2[1]));
     if (bend >= aspect)
         return;
