@@ -1,5 +1,6 @@
 /* The 3D Delaunay kernel's life cycle and the unconstrained construction: create/destroy,
  * Bowyer-Watson insertion in BRIO order, export to and import from nof_mesh, queries. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,6 +17,7 @@ nof_dt3 *nof_dt3_create(void)
     dt->hint = NOF_NONE;
     dt->stamp_cur = 2;
     dt->rng = 0x853c49e6748fea9bull;
+    dt->o3d_bound = dt->isp_bound = INFINITY; /* no point yet */
     return dt;
 }
 
@@ -207,7 +209,7 @@ static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
             if (s == in)
                 continue;
             if (s != out) {
-                if (dt3_conflict(dt, n, ip, p)) {
+                if (dt3_conflict(dt, n, ip)) {
                     dt->stamp[n] = in;
                     if ((rc = dt3_push_cav(dt, n)))
                         return rc;
@@ -266,6 +268,12 @@ int nof_dt3_insert_points(nof_dt3 *dt, const double *xyz, nof_idx n, nof_idx *me
     }
     /* store the points in insertion order (memory locality of the cavities) */
     for (nof_idx k = 0; k < n; k++) {
+        if (k + 16 < n) { /* a random gather: fetch ahead */
+            const double *ahead = xyz + 3 * (size_t)order[k + 16];
+            __builtin_prefetch(ahead);
+            __builtin_prefetch(ahead + 2);
+            __builtin_prefetch(dt->intl + base + order[k + 16], 1);
+        }
         nof_idx i = base + k, e = base + order[k];
         memcpy(dt->xyz + 3 * (size_t)i, xyz + 3 * (size_t)order[k], 3 * sizeof *xyz);
         dt->ext[i] = e;
@@ -273,6 +281,7 @@ int nof_dt3_insert_points(nof_dt3 *dt, const double *xyz, nof_idx n, nof_idx *me
         dt->vtet[i] = NOF_NONE;
     }
     dt->np = base + n;
+    dt3_extend_box(dt, base, base + n);
     if (n > 64)
         dt->vtet_valid = 0; /* rebuilt on demand: cheaper than maintaining it in bulk */
     nof_idx used[4] = {NOF_NONE, NOF_NONE, NOF_NONE, NOF_NONE};
@@ -481,6 +490,7 @@ int nof_dt3_from_mesh(nof_dt3 *dt, const nof_mesh *m)
         return nof_error_set(&dt->err, NOF_ENOMEM, "delaunay3d: out of memory");
     memcpy(dt->xyz, m->xyz, 3 * (size_t)m->np * sizeof *dt->xyz);
     dt->np = m->np;
+    dt3_extend_box(dt, 0, dt->np);
     for (nof_idx i = 0; i < m->np; i++) {
         dt->vtet[i] = NOF_NONE;
         dt->ext[i] = dt->intl[i] = i;
@@ -719,7 +729,7 @@ int nof_dt3_validate(nof_dt3 *dt, int delaunay, nof_idx *bad)
                 continue;
             }
             if (delaunay && !ghost && !((dt->tflags[t] >> f) & 1u) && t < u &&
-                apex != DT3_INF && dt3_conflict(dt, t, apex, dt3_xyz(dt, apex))) {
+                apex != DT3_INF && dt3_conflict(dt, t, apex)) {
                 nof_error_set(&dt->err, NOF_EGEOM, "delaunay3d: face %d of %d is not Delaunay",
                               f, (int)t);
                 nbad++;

@@ -56,11 +56,11 @@ static int grow_cavity(nof_dt3 *dt, nof_idx ip, const double *x, nof_dt3_insert_
                 continue;
             }
             if (((dt->tflags[c] >> f) & 1u) && !on_face(dt, c, f, x, dt3_orient_sub(dt, c, f, x))) {
-                if (dt3_conflict(dt, n, ip, x))
+                if (dt3_conflict(dt, n, ip))
                     info->blocked++;
                 continue; /* n may still be reached through an unlocked face */
             }
-            if (dt3_conflict(dt, n, ip, x)) {
+            if (dt3_conflict(dt, n, ip)) {
                 dt->stamp[n] = in;
                 int rc = dt3_push_cav(dt, n);
                 if (rc)
@@ -264,7 +264,7 @@ int nof_dt3_cdk_insert(nof_dt3 *dt, const double *x, const nof_idx *seeds, int32
                     rc = push_split(dt, c, f);
                     info->split_locked++;
                 }
-            } else if (!dt3_is_ghost(dt, code >> 2) && dt3_conflict(dt, code >> 2, ip, x))
+            } else if (!dt3_is_ghost(dt, code >> 2) && dt3_conflict(dt, code >> 2, ip))
                 info->nondelaunay++;
         }
     }

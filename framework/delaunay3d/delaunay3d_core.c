@@ -148,6 +148,7 @@ int dt3_add_point(nof_dt3 *dt, const double *x, nof_idx *id)
     dt->vtet[i] = NOF_NONE;
     dt->ext[i] = i; /* points added one by one keep equal internal and caller ids */
     dt->intl[i] = i;
+    dt3_extend_box(dt, i, i + 1);
     *id = i;
     return 0;
 }
@@ -201,13 +202,34 @@ void dt3_bump_stamp(nof_dt3 *dt)
     dt->stamp_cur += 2;
 }
 
-double dt3_orient_sub(const nof_dt3 *dt, nof_idx t, int f, const double *p)
+void dt3_extend_box(nof_dt3 *dt, nof_idx from, nof_idx to)
 {
-    const nof_idx *v = DT3_V(dt, t);
-    const double *q[4];
-    for (int i = 0; i < 4; i++)
-        q[i] = i == f ? p : dt3_xyz(dt, v[i]);
-    return nof_orient3d(q[0], q[1], q[2], q[3]);
+    if (from >= to)
+        return;
+    if (from == 0) /* the first points */
+        for (int k = 0; k < 3; k++)
+            dt->box_lo[k] = dt->box_hi[k] = dt->xyz[3 * (size_t)from + k];
+    int grew = from == 0;
+    for (nof_idx i = from; i < to; i++)
+        for (int k = 0; k < 3; k++) {
+            double x = dt->xyz[3 * (size_t)i + k];
+            if (x < dt->box_lo[k]) {
+                dt->box_lo[k] = x;
+                grew = 1;
+            }
+            if (x > dt->box_hi[k]) {
+                dt->box_hi[k] = x;
+                grew = 1;
+            }
+        }
+    if (!grew)
+        return;
+    double extent = 0;
+    for (int k = 0; k < 3; k++) /* the largest |difference| of two coordinates, rounded */
+        if (dt->box_hi[k] - dt->box_lo[k] > extent)
+            extent = dt->box_hi[k] - dt->box_lo[k];
+    dt->o3d_bound = nof_orient3d_box_bound(extent);
+    dt->isp_bound = nof_insphere_box_bound(extent);
 }
 
 /* p, coplanar with face f of finite t, lies in the closed triangle?  Decided in the

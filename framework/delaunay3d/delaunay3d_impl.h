@@ -20,10 +20,12 @@
 #ifndef NOF_DELAUNAY3D_IMPL_H
 #define NOF_DELAUNAY3D_IMPL_H
 
+#include <math.h>
 #include <stdint.h>
 
 #include "delaunay3d/delaunay3d.h"
 #include "predicates/predicates.h"
+#include "predicates/predicates_filter.h"
 #include "util/error.h"
 
 #define DT3_INF NOF_NONE
@@ -55,6 +57,10 @@ struct nof_dt3 {
     nof_idx *vtet;       /* a slot incident to each vertex (internal id), NOF_NONE when not a
                           * vertex; maintained only while vtet_valid (Bowyer-Watson skips it) */
     int32_t vtet_valid;
+    /* a box holding every point (it only grows), and the static filter bounds of
+     * orient3d / insphere calls inside it (INFINITY while there is no point) */
+    double box_lo[3], box_hi[3];
+    double o3d_bound, isp_bound;
 
     /* tetrahedra */
     nof_idx *tt;         /* 8 per slot: 4 vertices, 4 neighbour codes */
@@ -108,7 +114,7 @@ int dt3_reserve_points(nof_dt3 *dt, nof_idx want);
 nof_idx dt3_new_slot(nof_dt3 *dt);             /* capacity must have been reserved */
 void dt3_free_slot(nof_dt3 *dt, nof_idx t);
 void dt3_bump_stamp(nof_dt3 *dt);
-double dt3_orient_sub(const nof_dt3 *dt, nof_idx t, int f, const double *p);
+void dt3_extend_box(nof_dt3 *dt, nof_idx from, nof_idx to); /* over points [from, to) */
 int dt3_point_in_face(const nof_dt3 *dt, nof_idx t, int f, const double *p);
 int dt3_push_cav(nof_dt3 *dt, nof_idx t);
 int dt3_push_bface(nof_dt3 *dt, nof_idx c, int f, nof_idx out);
@@ -138,17 +144,42 @@ void dt3_run_pair(void *(*fn)(void *), void *a, void *b);
 
 /* ---- the perturbed conflict test, inline: it is the inner loop of every insertion ---- */
 
+static inline int dt3_in_box(const nof_dt3 *dt, const double *p)
+{
+    return p[0] >= dt->box_lo[0] && p[0] <= dt->box_hi[0] && p[1] >= dt->box_lo[1] &&
+           p[1] <= dt->box_hi[1] && p[2] >= dt->box_lo[2] && p[2] <= dt->box_hi[2];
+}
+
+/* orient3d and insphere of points in the box: the static filter decides almost every
+ * call on well-spread points; the rest go to the exact predicates unchanged. */
+static inline double dt3_orient3d(const nof_dt3 *dt, const double *a, const double *b,
+                                  const double *c, const double *d)
+{
+    double permanent, amp;
+    double det = pred_orient3d_approx(a, b, c, d, &permanent, &amp);
+    return fabs(det) > dt->o3d_bound ? det : nof_orient3d(a, b, c, d);
+}
+
+static inline double dt3_insphere(const nof_dt3 *dt, const double *a, const double *b,
+                                  const double *c, const double *d, const double *e)
+{
+    double permanent, amp;
+    double det = pred_insphere_approx(a, b, c, d, e, &permanent, &amp);
+    return fabs(det) > dt->isp_bound ? det : nof_insphere(a, b, c, d, e);
+}
+
 /* Insphere of the positive finite tetrahedron v with the lifting perturbation: the point
  * with the largest caller id is lifted the most.  If that is p, p moves outside; if it is vertex
  * k, the sphere bulges towards v[k]'s side of the opposite face, so p is inside when it is
  * on that side (the sign of the orientation with p in place of v[k]); when p lies in that
  * face's plane the next largest id decides.  Returns +1 inside, -1 outside; 0 only for a
  * p equal to a vertex. */
-static inline int insphere_perturbed(const nof_dt3 *dt, const nof_idx *v, nof_idx ip, const double *p)
+static inline int insphere_perturbed(const nof_dt3 *dt, const nof_idx *v, nof_idx ip)
 {
+    const double *p = dt3_xyz(dt, ip); /* a point of dt: inside the box */
     const double *a = dt3_xyz(dt, v[0]), *b = dt3_xyz(dt, v[1]), *c = dt3_xyz(dt, v[2]),
                  *d = dt3_xyz(dt, v[3]);
-    double s = nof_insphere(a, b, c, d, p);
+    double s = dt3_insphere(dt, a, b, c, d, p);
     if (s != 0)
         return s > 0 ? 1 : -1;
     nof_idx id[5] = {dt->ext[v[0]], dt->ext[v[1]], dt->ext[v[2]], dt->ext[v[3]], dt->ext[ip]};
@@ -166,7 +197,7 @@ static inline int insphere_perturbed(const nof_dt3 *dt, const nof_idx *v, nof_id
             return -1;
         const double *save = q[k];
         q[k] = p;
-        double o = nof_orient3d(q[0], q[1], q[2], q[3]);
+        double o = dt3_orient3d(dt, q[0], q[1], q[2], q[3]);
         q[k] = save;
         if (o != 0)
             return o > 0 ? 1 : -1;
@@ -174,20 +205,32 @@ static inline int insphere_perturbed(const nof_dt3 *dt, const nof_idx *v, nof_id
     return 0;
 }
 
-/* Is p (id ip) in conflict with slot t, i.e. inside its perturbed circumsphere?  For a
+/* Orientation of slot t (finite, or a ghost with f its vertex at infinity) with p in place
+ * of vertex f: > 0 when p is on the side of face f where v[f] is. */
+static inline double dt3_orient_sub(const nof_dt3 *dt, nof_idx t, int f, const double *p)
+{
+    const nof_idx *v = DT3_V(dt, t);
+    const double *q[4];
+    for (int i = 0; i < 4; i++)
+        q[i] = i == f ? p : dt3_xyz(dt, v[i]);
+    return dt3_in_box(dt, p) ? dt3_orient3d(dt, q[0], q[1], q[2], q[3])
+                             : nof_orient3d(q[0], q[1], q[2], q[3]);
+}
+
+/* Is point ip in conflict with slot t, i.e. inside its perturbed circumsphere?  For a
  * ghost the "sphere" is the open half-space beyond its hull face; a p in the plane of
  * that face conflicts exactly when it conflicts with the finite tetrahedron behind the
  * face (both are limits of the same lifted sphere), which keeps the cavity consistent. */
-static inline int dt3_conflict(const nof_dt3 *dt, nof_idx t, nof_idx ip, const double *p)
+static inline int dt3_conflict(const nof_dt3 *dt, nof_idx t, nof_idx ip)
 {
     int k = dt3_ghost_pos(dt, t);
     if (k < 0)
-        return insphere_perturbed(dt, DT3_V(dt, t), ip, p) > 0;
-    double o = dt3_orient_sub(dt, t, k, p);
+        return insphere_perturbed(dt, DT3_V(dt, t), ip) > 0;
+    double o = dt3_orient_sub(dt, t, k, dt3_xyz(dt, ip));
     if (o != 0)
         return o > 0;
     nof_idx n = DT3_NF(dt, t, k) >> 2;
-    return insphere_perturbed(dt, DT3_V(dt, n), ip, p) > 0;
+    return insphere_perturbed(dt, DT3_V(dt, n), ip) > 0;
 }
 
 /* ---- delaunay3d_order.c ---- */

@@ -100,6 +100,12 @@ static void *make_keys(void *arg)
 {
     const key_job *j = arg;
     for (size_t i = j->i0; i < j->i1; i++) {
+        /* the points come in random order: fetch ahead, the key's work hides the misses */
+        if (i + 16 < j->i1) {
+            const double *ahead = j->xyz + 3 * (size_t)j->order[i + 16];
+            __builtin_prefetch(ahead);
+            __builtin_prefetch(ahead + 2);
+        }
         nof_idx id = j->order[i];
         uint32_t q[3];
         for (int k = 0; k < 3; k++) {

@@ -33,6 +33,7 @@
 
 #include "predicates/bigint.h"
 #include "predicates/expansion.h"
+#include "predicates/predicates_filter.h"
 
 #define EPS 0x1p-53
 /* Absorbs the underflow losses in the relative filter bound (see the top). */
@@ -515,23 +516,6 @@ double nof_incircle(const double *a, const double *b, const double *c, const dou
 
 /* ---- orient3d ------------------------------------------------------------------------ */
 
-static double orient3d_approx(const double *a, const double *b, const double *c,
-                              const double *d, double *permanent, double *amplification)
-{
-    double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
-    double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
-    double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
-    double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-    double cdxady = cdx * ady, adxcdy = adx * cdy;
-    double adxbdy = adx * bdy, bdxady = bdx * ady;
-    double az = fabs(adz), bz = fabs(bdz), cz = fabs(cdz);
-    *permanent = (fabs(bdxcdy) + fabs(cdxbdy)) * az + (fabs(cdxady) + fabs(adxcdy)) * bz +
-                 (fabs(adxbdy) + fabs(bdxady)) * cz;
-    /* an underflowed xy product is multiplied by a z difference */
-    *amplification = max2(max2(az, bz), cz);
-    return adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-}
-
 static double orient3d_big(const double *x, int lsb, int s)
 {
     pred_big d[9], minor, det, tmp, tmp2;
@@ -581,7 +565,7 @@ static double orient3d_exact(const double *pa, const double *pb, const double *p
     if (fit_for_expansions(x, 12, 3, &r, &s)) {
         const double *a = x, *b = x + 3, *c = x + 6, *d = x + 9;
         double permanent, amp;
-        orient3d_approx(a, b, c, d, &permanent, &amp);
+        pred_orient3d_approx(a, b, c, d, &permanent, &amp);
         double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
         double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
         double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
@@ -623,47 +607,13 @@ static double orient3d_exact(const double *pa, const double *pb, const double *p
 double nof_orient3d(const double *a, const double *b, const double *c, const double *d)
 {
     double permanent, amp;
-    double det = orient3d_approx(a, b, c, d, &permanent, &amp);
+    double det = pred_orient3d_approx(a, b, c, d, &permanent, &amp);
     if (filter_passes(det, O3D_ERR_A * permanent, amp))
         return det;
     return orient3d_exact(a, b, c, d);
 }
 
 /* ---- insphere ------------------------------------------------------------------------ */
-
-static double insphere_approx(const double *a, const double *b, const double *c,
-                              const double *d, const double *e, double *permanent,
-                              double *amplification)
-{
-    double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
-    double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
-    double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
-    double aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
-    double bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
-    double cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
-    double dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
-    double aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
-    double bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
-    double abc = aez * bc - bez * ac + cez * ab;
-    double bcd = bez * cd - cez * bd + dez * bc;
-    double cda = cez * da + dez * ac + aez * cd;
-    double dab = dez * ab + aez * bd + bez * da;
-    double alift = aex * aex + aey * aey + aez * aez;
-    double blift = bex * bex + bey * bey + bez * bez;
-    double clift = cex * cex + cey * cey + cez * cez;
-    double dlift = dex * dex + dey * dey + dez * dez;
-    double az = fabs(aez), bz = fabs(bez), cz = fabs(cez), dz = fabs(dez);
-    double pab = fabs(aexbey) + fabs(bexaey), pbc = fabs(bexcey) + fabs(cexbey);
-    double pcd = fabs(cexdey) + fabs(dexcey), pda = fabs(dexaey) + fabs(aexdey);
-    double pac = fabs(aexcey) + fabs(cexaey), pbd = fabs(bexdey) + fabs(dexbey);
-    *permanent = (pcd * bz + pbd * cz + pbc * dz) * alift + (pda * cz + pac * dz + pcd * az) * blift +
-                 (pab * dz + pbd * az + pda * bz) * clift + (pbc * az + pac * bz + pab * cz) * dlift;
-    /* an underflowed product is multiplied by at most 6 M^3 with M^2 <= max lift, and
-     * M^3 <= L + L^2 */
-    double maxlift = max2(max2(alift, blift), max2(clift, dlift));
-    *amplification = maxlift * (1.0 + maxlift);
-    return (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-}
 
 static double insphere_big(const double *x, int lsb, int s)
 {
@@ -803,10 +753,37 @@ double nof_insphere(const double *a, const double *b, const double *c, const dou
                     const double *e)
 {
     double permanent, amp;
-    double det = insphere_approx(a, b, c, d, e, &permanent, &amp);
+    double det = pred_insphere_approx(a, b, c, d, e, &permanent, &amp);
     if (filter_passes(det, ISP_ERR_A * permanent, amp))
         return det;
     return insphere_exact(a, b, c, d, e);
+}
+
+/* ---- static filters for points in a box ------------------------------------------------
+ * Every operation of stage A is monotone on non-negative operands, so evaluating its
+ * permanent and amplification with every coordinate difference at its largest possible
+ * magnitude `extent` gives values at least as large as any call in the box would compute:
+ * a determinant beyond the bound below passes stage A's own test for every such call. */
+
+double nof_orient3d_box_bound(double extent)
+{
+    if (!(extent >= 0) || !isfinite(extent))
+        return INFINITY;
+    const double far[3] = {extent, extent, extent}, zero[3] = {0, 0, 0};
+    double permanent, amp;
+    pred_orient3d_approx(far, far, far, zero, &permanent, &amp);
+    return max2(O3D_ERR_A * permanent, UNDERFLOW_FLOOR * (1.0 + amp));
+}
+
+double nof_insphere_box_bound(double extent)
+{
+    if (!(extent >= 0) || !isfinite(extent))
+        return INFINITY;
+    const double far[3] = {extent, extent, extent}, zero[3] = {0, 0, 0};
+    double permanent, amp;
+    pred_insphere_approx(far, far, far, far, zero, &permanent, &amp);
+    double b = max2(ISP_ERR_A * permanent, UNDERFLOW_FLOOR * (1.0 + amp));
+    return isfinite(b) ? b : INFINITY;
 }
 
 /* ---- in_diametral -------------------------------------------------------------------- */
