@@ -170,6 +170,17 @@ static int start_triangulation(nof_dt3 *dt, nof_idx base, nof_idx n, nof_idx use
     return 0;
 }
 
+/* Starts fetching the records and stamps of t's neighbours (t's own record is in cache):
+ * by the time the cavity search reaches t, their cache misses have overlapped. */
+static inline void prefetch_neighbours(const nof_dt3 *dt, nof_idx t)
+{
+    for (int f = 0; f < 4; f++) {
+        nof_idx n = DT3_NF(dt, t, f) >> 2;
+        __builtin_prefetch(DT3_V(dt, n));
+        __builtin_prefetch(&dt->stamp[n]);
+    }
+}
+
 /* Bowyer-Watson insertion of point ip; *merged = the vertex it coincides with or ip. */
 static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
 {
@@ -194,15 +205,11 @@ static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
     if ((rc = dt3_push_cav(dt, t)))
         return rc;
     dt->stamp[t] = in;
+    prefetch_neighbours(dt, t);
     /* every face of every cavity tetrahedron is classified here, so the outline is
      * collected on the way (a tetrahedron found outside stays outside) */
     for (size_t k = 0; k < dt->ncav; k++) {
         nof_idx c = dt->cav[k];
-        /* the four neighbours' records are fetched together: their cache misses overlap */
-        for (int f = 0; f < 4; f++) {
-            __builtin_prefetch(DT3_V(dt, DT3_NF(dt, c, f) >> 2));
-            __builtin_prefetch(&dt->stamp[DT3_NF(dt, c, f) >> 2]);
-        }
         for (int f = 0; f < 4; f++) {
             nof_idx code = DT3_NF(dt, c, f), n = code >> 2;
             uint32_t s = dt->stamp[n];
@@ -211,6 +218,7 @@ static int insert_delaunay(nof_dt3 *dt, nof_idx ip, nof_idx *merged)
             if (s != out) {
                 if (dt3_conflict(dt, n, ip)) {
                     dt->stamp[n] = in;
+                    prefetch_neighbours(dt, n);
                     if ((rc = dt3_push_cav(dt, n)))
                         return rc;
                     continue;
