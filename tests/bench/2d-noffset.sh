@@ -1,15 +1,15 @@
 #!/bin/sh
 # Benchmark of the complete 2D flow (pipelines/2d-noffset.json, issue 6).
-#  1. every public 2D geometry with its suggested sizes: end-to-end wall time (median of
-#     RUNS runs), the time of 2d-noffset, 2d-bmcdt, 2d-refine and the exact check, points,
-#     triangles, peak memory and bytes per triangle;
+#  1. every public 2D geometry with its suggested sizes: end-to-end CPU time (user +
+#     system, median of RUNS runs) and wall time, the wall times of 2d-noffset, 2d-bmcdt,
+#     2d-refine and the exact check, points, triangles, peak memory and bytes per triangle;
 #  2. efficiency on trench-igbt: points of the anisotropic flow against an isotropic BMCDT
 #     with the same resolution normal to the channel interface (its boundary grid there as
 #     fine as the first layer): pipelines/2d-isotropic.json as shipped (Gabriel edges
 #     only), and the same followed by 2d-bmcdt + 2d-refine with 2d-noffset.json's
 #     parameters (same quality and size criteria, graded away from the interface);
 #  3. scaling on trench-igbt: hloc, hglob and maxedgelength divided by s, so that the mesh
-#     grows from ~10^4 to ~10^6 points; time / (n log2 n) shows the growth.
+#     grows from ~10^4 to ~10^6 points; CPU time / (n log2 n) shows the growth.
 # Targets (issue 6): < 50 ms for the suggested sizes, < 3 s and < 300 bytes per triangle
 # at 10^6 points.  Benchmarks measure; they never fail on a figure.
 #   BUILD=build sh tests/bench/2d-noffset.sh [RUNS] [SCALES]
@@ -24,41 +24,54 @@ geo=${NOF_GEOMETRY_DIR:-$(cd "$top/.." && pwd)/shared/geometry}
 dir=$top/$BUILD/bench/2d-noffset
 mkdir -p "$dir"
 
-# one run: prints "wall_ms bmcdt_ms refine_ms points triangles peak_kb noffset_ms check_ms"
+# one run: prints "cpu_ms bmcdt_ms refine_ms points triangles peak_kb noffset_ms check_ms
+# wall_ms"; cpu_ms is the user + system time of /usr/bin/time and the run it waited for
+# (getrusage in microseconds; time's own %U %S have 10 ms steps), peak_kb time's %M (a
+# child of the interpreter would inherit its resident size), the stage and check times
+# are the wall times of the report
 run_once() { # pipeline geometry
-    /usr/bin/time -f "%M" -o "$dir/time.txt" "$noffset" run "$1" -i "$2" -o none \
-        --report "$dir/report.json" -q >"$dir/run.log" 2>&1 || { echo "failed: $(tail -n 1 "$dir/run.log")"; return 1; }
-    /usr/bin/python3 - "$dir/report.json" "$(tail -n 1 "$dir/time.txt")" <<'EOF'
-import json, sys
-r = json.load(open(sys.argv[1]))
+    /usr/bin/python3 - "$noffset" "$1" "$2" "$dir" <<'EOF'
+import json, os, sys
+exe, pipe, geo, d = sys.argv[1:5]
+log = os.open(d + "/run.log", os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+pid = os.posix_spawn("/usr/bin/time", ["/usr/bin/time", "-f", "%M", "-o", d + "/time.txt", exe,
+                                       "run", pipe, "-i", geo, "-o", "none", "--report",
+                                       d + "/report.json", "-q"], os.environ,
+                     file_actions=[(os.POSIX_SPAWN_DUP2, log, 1), (os.POSIX_SPAWN_DUP2, log, 2)])
+_, status, ru = os.wait4(pid, 0)
+if status != 0:
+    print("failed: " + (open(d + "/run.log").read().strip().splitlines() or ["?"])[-1])
+    sys.exit(0)
+r = json.load(open(d + "/report.json"))
 st = {s["plugin"]: s for s in r["stages"]}
 ms = lambda p: 1e3 * st[p]["wall_s"] if p in st else 0
-print(f"{1e3 * r['total_s']:.2f} {ms('2d-bmcdt'):.2f} {ms('2d-refine'):.2f} "
-      f"{r['mesh']['points']} {r['mesh']['elements']} {sys.argv[2]} "
-      f"{ms('2d-noffset'):.2f} {1e3 * r['check'].get('wall_s', 0):.2f}")
+print(f"{1e3 * (ru.ru_utime + ru.ru_stime):.2f} {ms('2d-bmcdt'):.2f} {ms('2d-refine'):.2f} "
+      f"{r['mesh']['points']} {r['mesh']['elements']} {open(d + '/time.txt').read().split()[-1]} "
+      f"{ms('2d-noffset'):.2f} {1e3 * r['check'].get('wall_s', 0):.2f} {1e3 * r['total_s']:.2f}")
 EOF
 }
 
-# median of RUNS runs (by wall time) of run_once
+# median of RUNS runs (by CPU time) of run_once
 run_median() {
     i=0
     : >"$dir/runs.txt"
     while [ "$i" -lt "$RUNS" ]; do
-        run_once "$1" "$2" >>"$dir/runs.txt" || return 1
+        run_once "$1" "$2" >>"$dir/runs.txt"
+        grep -q '^failed' "$dir/runs.txt" && { tail -n 1 "$dir/runs.txt"; return 0; }
         i=$((i + 1))
     done
     sort -n "$dir/runs.txt" | sed -n "$(( (RUNS + 1) / 2 ))p"
 }
 
 echo "1. suggested sizes (median of $RUNS runs)"
-printf "%-16s %10s %10s %10s %10s %10s %9s %10s %9s %8s\n" geometry total_ms noffset_ms bmcdt_ms refine_ms check_ms points triangles peak_MB B/tri
+printf "%-16s %10s %10s %10s %10s %10s %10s %9s %10s %9s %8s\n" geometry cpu_ms wall_ms noffset_ms bmcdt_ms refine_ms check_ms points triangles peak_MB B/tri
 for poly in "$geo"/*.poly; do
     name=$(basename "$poly" .poly)
     grep -q '"dimension": 2' "$geo/$name.json" 2>/dev/null || continue
-    set -- $(run_median "$top/pipelines/2d-noffset.json" "$poly") || { echo "$name: $*"; continue; }
+    set -- $(run_median "$top/pipelines/2d-noffset.json" "$poly")
     [ "$1" = failed: ] && { echo "$name: $*"; continue; }
-    printf "%-16s %10s %10s %10s %10s %10s %9s %10s %9.1f %8.0f\n" "$name" "$1" "$7" "$2" "$3" \
-        "$8" "$4" "$5" "$(echo "$6 / 1024" | bc -l)" "$(echo "$6 * 1024 / $5" | bc -l)"
+    printf "%-16s %10s %10s %10s %10s %10s %10s %9s %10s %9.1f %8.0f\n" "$name" "$1" "$9" "$7" "$2" \
+        "$3" "$8" "$4" "$5" "$(echo "$6 / 1024" | bc -l)" "$(echo "$6 * 1024 / $5" | bc -l)"
 done
 
 echo
@@ -92,7 +105,7 @@ echo "isotropic, the same + 2d-bmcdt + 2d-refine:          $isor points ($(echo 
 
 echo
 echo "3. scaling on trench-igbt (sizes / s)"
-printf "%6s %10s %10s %10s %10s %10s %10s %10s %9s %8s %12s\n" s total_ms noffset_ms bmcdt_ms refine_ms check_ms points triangles peak_MB B/tri "us/(n lg n)"
+printf "%6s %10s %10s %10s %10s %10s %10s %10s %10s %9s %8s %12s\n" s cpu_ms wall_ms noffset_ms bmcdt_ms refine_ms check_ms points triangles peak_MB B/tri "us/(n lg n)"
 for s in $SCALES; do
     /usr/bin/python3 - "$geo/trench-igbt.json" "$top/pipelines/2d-noffset.json" "$s" "$dir/scaled.json" <<'EOF'
 import json, sys
@@ -105,9 +118,9 @@ p["sizing"] = {"global": sc(sg["global"]), "interfaces": [sc(i) for i in sg["int
 p.pop("outputs", None)
 json.dump(p, open(sys.argv[4], "w"), indent=1)
 EOF
-    set -- $(run_once "$dir/scaled.json" "$geo/trench-igbt.poly") || { echo "s=$s: $*"; continue; }
+    set -- $(run_once "$dir/scaled.json" "$geo/trench-igbt.poly")
     [ "$1" = failed: ] && { echo "s=$s: $*"; continue; }
-    printf "%6s %10s %10s %10s %10s %10s %10s %10s %9.1f %8.0f %12.4f\n" "$s" "$1" "$7" "$2" "$3" \
-        "$8" "$4" "$5" "$(echo "$6 / 1024" | bc -l)" "$(echo "$6 * 1024 / $5" | bc -l)" \
+    printf "%6s %10s %10s %10s %10s %10s %10s %10s %10s %9.1f %8.0f %12.4f\n" "$s" "$1" "$9" "$7" "$2" \
+        "$3" "$8" "$4" "$5" "$(echo "$6 / 1024" | bc -l)" "$(echo "$6 * 1024 / $5" | bc -l)" \
         "$(echo "1000 * $1 / ($4 * l($4) / l(2))" | bc -l)"
 done
