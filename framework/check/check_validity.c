@@ -725,6 +725,32 @@ out:
     return rc;
 }
 
+/* 2D: the exact sum over the triangles of a x b + b x c + c x a (twice their signed
+ * areas) as a sum over edges: each directed edge p -> q contributes p x q, so an edge
+ * used once in each direction contributes exactly nothing, and only the edges whose uses
+ * do not cancel (the hull, folds, non-manifold edges) are added, with their multiplicity.
+ * The same exact value as adding every triangle's three products, without the twelve
+ * accumulator additions per triangle. */
+static int element_sum2(chk_ctx *c, chk_acc *sum)
+{
+    int32_t *uses = calloc((size_t)c->nf + 1, sizeof *uses); /* lo -> hi minus hi -> lo */
+    if (!uses)
+        return NOMEM(c);
+    for (int64_t t = 0; t < c->nt; t++) {
+        const nof_idx *v = c->tv + 3 * t;
+        for (int f = 0; f < 3; f++) { /* the edge opposite v[f] runs v[f + 1] -> v[f + 2] */
+            nof_idx a = v[(f + 1) % 3], b = v[(f + 2) % 3];
+            uses[c->tface[3 * t + f]] += a <= b ? 1 : -1;
+        }
+    }
+    for (int64_t i = 0; i < c->nf; i++) /* the facet's key is sorted: v[0] <= v[1] */
+        for (int32_t k = 0; k < (uses[i] < 0 ? -uses[i] : uses[i]); k++) /* +-1: exact */
+            chk_acc_add_cross2(sum, chk_point(c, c->fc[i].v[0]), chk_point(c, c->fc[i].v[1]),
+                               uses[i] < 0 ? -1 : 1);
+    free(uses);
+    return 0;
+}
+
 /* ---- the geometry's measure ------------------------------------------------------------ */
 
 /* From the geometry's segments/facets whose regions are known (bregion): those with a
@@ -785,6 +811,7 @@ int chk_validity(chk_ctx *c)
     chk_acc elements, hull;
     chk_acc_init(&elements);
     chk_acc_init(&hull);
+    int rc;
     for (int64_t t = 0; t < c->nt; t++) {
         const nof_idx *v = c->tv + t * c->nv;
         if (c->tsign[t] < 0) {
@@ -794,15 +821,13 @@ int chk_validity(chk_ctx *c)
             r->degenerate++;
             chk_flag(c, t, NOF_CHECK_F_DEGENERATE);
         }
-        if (c->dim == 2) {
-            for (int k = 0; k < 3; k++)
-                chk_acc_add_cross2(&elements, chk_point(c, v[k]), chk_point(c, v[(k + 1) % 3]), 1);
-        } else {
+        if (c->dim == 3)
             for (int f = 0; f < 4; f++)
                 chk_acc_add_triple3(&elements, chk_point(c, v[OUTF[f][0]]),
                                     chk_point(c, v[OUTF[f][1]]), chk_point(c, v[OUTF[f][2]]), 1);
-        }
     }
+    if (c->dim == 2 && (rc = element_sum2(c, &elements)))
+        return rc;
     /* the cells that could not be split are degenerate elements */
     if (r->bad_cells && c->flags) {
         int64_t *pieces = calloc((size_t)c->m->ncell + 1, sizeof *pieces);
@@ -842,7 +867,7 @@ int chk_validity(chk_ctx *c)
             chk_flag(c, f->t[1], NOF_CHECK_F_FOLDED);
         }
     }
-    int rc = count_duplicates(c);
+    rc = count_duplicates(c);
     if (!rc)
         rc = c->dim == 2 ? check_hull2(c, &hull) : check_hull3(c, &hull);
     if (rc)
