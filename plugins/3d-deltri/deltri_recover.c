@@ -31,7 +31,8 @@ typedef struct surface {
 } surface;
 
 typedef struct split_rec {
-    nof_idx a, b, mid; /* edge a < b and its midpoint */
+    nof_idx a, b, mid; /* edge a < b and its split point */
+    int strip_cross;   /* a cross edge of a strip: split at the midpoint, as all of them */
 } split_rec;
 
 typedef struct deltri {
@@ -190,13 +191,14 @@ static int mark_near_new(deltri *d, nof_idx id0)
     return 0;
 }
 
-static int queue_split(deltri *d, nof_idx a, nof_idx b)
+static int queue_split(deltri *d, nof_idx a, nof_idx b, int strip_cross)
 {
     if (nof_array_reserve((void **)&d->sp, &d->sp_cap, d->nsp + 1, sizeof *d->sp))
         return d->h->fail(d->st, NOF_ENOMEM, "out of memory");
-    d->sp[d->nsp++] = (split_rec){a < b ? a : b, a < b ? b : a, NOF_NONE};
+    d->sp[d->nsp++] = (split_rec){a < b ? a : b, a < b ? b : a, NOF_NONE, strip_cross};
     return 0;
 }
+
 
 /* A strip of an extruded facet (3d-surface's exact strips): the two lines parallel to the
  * axis that its triangles' vertices lie on, by their other two coordinates.  Each strip is
@@ -249,39 +251,73 @@ static int strip_of(const deltri *d, const nof_idx *t, strip_key *key)
     return 0;
 }
 
-/* Queues edge k of surface triangle `tri` for bisection, and the whole strip when it is a
- * cross edge of a strip triangle. */
-static int queue_triangle_split(deltri *d, nof_idx tri, int k)
-{
-    const nof_idx *t = d->s.tri + 3 * tri;
+typedef struct cross_rec {
+    nof_idx a, b; /* a cross edge a < b of a strip triangle */
     strip_key key;
-    if (strip_of(d, t, &key) && !same_line(P(d, t[k]), P(d, t[(k + 1) % 3]), key.axis)) {
-        if (nof_array_reserve((void **)&d->strips, &d->strips_cap, d->nstrips + 1,
-                              sizeof *d->strips))
-            return d->h->fail(d->st, NOF_ENOMEM, "out of memory");
-        d->strips[d->nstrips++] = key;
-    }
-    return queue_split(d, t[k], t[(k + 1) % 3]);
+} cross_rec;
+
+static int cmp_cross(const void *x, const void *y)
+{
+    const cross_rec *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    return p->b < q->b ? -1 : p->b > q->b;
 }
 
-/* Queues the cross edges of every triangle of the strips queued in this pass. */
+/* The queued edges that are cross edges of a strip (whichever triangle at them failed)
+ * take their whole strip with them: every cross edge of it is queued, all at their
+ * midpoints. */
 static int queue_strip_splits(deltri *d)
 {
-    if (!d->nstrips)
-        return 0;
-    qsort(d->strips, (size_t)d->nstrips, sizeof *d->strips, cmp_strip);
+    size_t n = 0, cap = 0;
+    cross_rec *ce = NULL;
     for (nof_idx i = 0; i < d->s.n; i++) {
         const nof_idx *t = d->s.tri + 3 * i;
         strip_key key;
-        if (!strip_of(d, t, &key) ||
-            !bsearch(&key, d->strips, (size_t)d->nstrips, sizeof key, cmp_strip))
+        if (!strip_of(d, t, &key))
             continue;
-        for (int k = 0; k < 3; k++)
-            if (!same_line(P(d, t[k]), P(d, t[(k + 1) % 3]), key.axis) &&
-                queue_split(d, t[k], t[(k + 1) % 3]))
-                return NOF_ENOMEM;
+        for (int k = 0; k < 3; k++) {
+            nof_idx a = t[k], b = t[(k + 1) % 3];
+            if (same_line(P(d, a), P(d, b), key.axis))
+                continue;
+            if (n == cap) {
+                cross_rec *g = realloc(ce, (cap = cap ? 2 * cap : 1024) * sizeof *ce);
+                if (!g) {
+                    free(ce);
+                    return NOF_ENOMEM;
+                }
+                ce = g;
+            }
+            ce[n++] = (cross_rec){a < b ? a : b, a < b ? b : a, key};
+        }
     }
+    if (!n)
+        return 0;
+    qsort(ce, n, sizeof *ce, cmp_cross);
     d->nstrips = 0;
+    for (nof_idx i = 0; i < d->nsp; i++) {
+        cross_rec k = {d->sp[i].a, d->sp[i].b, {0, {0, 0}, {0, 0}}};
+        const cross_rec *r = bsearch(&k, ce, n, sizeof *ce, cmp_cross);
+        if (!r)
+            continue;
+        d->sp[i].strip_cross = 1;
+        if (nof_array_reserve((void **)&d->strips, &d->strips_cap, d->nstrips + 1,
+                              sizeof *d->strips)) {
+            free(ce);
+            return NOF_ENOMEM;
+        }
+        d->strips[d->nstrips++] = r->key;
+    }
+    if (d->nstrips)
+        qsort(d->strips, (size_t)d->nstrips, sizeof *d->strips, cmp_strip);
+    for (size_t i = 0; i < n && d->nstrips; i++)
+        if ((i == 0 || cmp_cross(ce + i, ce + i - 1)) &&
+            bsearch(&ce[i].key, d->strips, (size_t)d->nstrips, sizeof *d->strips, cmp_strip) &&
+            queue_split(d, ce[i].a, ce[i].b, 1)) {
+            free(ce);
+            return NOF_ENOMEM;
+        }
+    free(ce);
     return 0;
 }
 
@@ -295,9 +331,41 @@ static int cmp_split(const void *x, const void *y)
 
 static nof_idx split_mid(const deltri *d, nof_idx a, nof_idx b)
 {
-    split_rec k = {a < b ? a : b, a < b ? b : a, 0};
+    split_rec k = {a < b ? a : b, a < b ? b : a, 0, 0};
     const split_rec *r = bsearch(&k, d->sp, (size_t)d->nsp, sizeof *d->sp, cmp_split);
     return r ? r->mid : NOF_NONE;
+}
+
+/* Is dt point v a vertex of the input geometry? */
+static int input_vertex(const deltri *d, nof_idx v)
+{
+    nof_idx mv = d->dt2mesh[v];
+    return mv != NOF_NONE && d->m->pflags && (d->m->pflags[mv] & NOF_PF_INPUT);
+}
+
+/* Where edge r is split: its midpoint, or, when exactly one end is an input vertex, the
+ * point at the power of two distance from it nearest to half the length (concentric
+ * shells, Ruppert/Shewchuk: edges meeting at a small angle are then split at the same
+ * distances from their common vertex and stop encroaching each other; midpoints run into
+ * the vertex).  Cross edges of strips keep their midpoints (one new line per strip).
+ * Equal coordinates stay exact (axis-aligned facets, strip lines). */
+static void split_point(const deltri *d, const split_rec *r, double *x)
+{
+    const double *pa = P(d, r->a), *pb = P(d, r->b);
+    double t = 0.5;
+    int ia = input_vertex(d, r->a), ib = input_vertex(d, r->b);
+    if (!r->strip_cross && ia != ib) {
+        double l = sqrt(dist2(pa, pb)), s = exp2(nearbyint(log2(0.5 * l)));
+        if (ib) {
+            const double *tmp = pa;
+            pa = pb;
+            pb = tmp;
+        }
+        if (s > 0 && s < l)
+            t = s / l;
+    }
+    for (int k = 0; k < 3; k++)
+        x[k] = pa[k] == pb[k] ? pa[k] : t == 0.5 ? 0.5 * (pa[k] + pb[k]) : pa[k] + t * (pb[k] - pa[k]);
 }
 
 /* Bisects the queued edges: their midpoints go into the triangulation (one batch) and the
@@ -311,6 +379,8 @@ static int apply_splits(deltri *d)
     for (nof_idx i = 0; i < d->nsp; i++)
         if (n == 0 || cmp_split(&d->sp[i], &d->sp[n - 1]))
             d->sp[n++] = d->sp[i];
+        else
+            d->sp[n - 1].strip_cross |= d->sp[i].strip_cross;
     d->nsp = n;
     if (d->steiner + n > d->budget)
         return h->fail(d->st, NOF_EALGO, "boundary recovery needs more than maxsteiner = %lld "
@@ -318,11 +388,8 @@ static int apply_splits(deltri *d)
     double *x = malloc(3 * (size_t)n * sizeof *x);
     nof_idx *merged = malloc((size_t)n * sizeof *merged);
     int rc = x && merged ? 0 : NOF_ENOMEM;
-    for (nof_idx i = 0; i < n && !rc; i++) {
-        const double *pa = P(d, d->sp[i].a), *pb = P(d, d->sp[i].b);
-        for (int k = 0; k < 3; k++) /* equal coordinates stay exact (axis-aligned facets) */
-            x[3 * i + k] = pa[k] == pb[k] ? pa[k] : 0.5 * (pa[k] + pb[k]);
-    }
+    for (nof_idx i = 0; i < n && !rc; i++)
+        split_point(d, d->sp + i, x + 3 * i);
     nof_idx id0 = h->dt3->npoints(d->dt);
     if (!rc && (rc = h->dt3->insert_points(d->dt, x, n, merged)))
         rc = h->fail(d->st, rc, "%s", h->dt3->error(d->dt));
@@ -627,14 +694,7 @@ static int fold_pass(deltri *d, int *changed)
          * BMCDT all the same) */
         if ((dirty(d, e[i].a) || dirty(d, e[i].b)) && flippable(d, e, i, j) != 2 &&
             !edge_ok(d, e[i].a, e[i].b, &rc) && !rc) {
-            for (size_t q = i; q < j && !rc; q++) {
-                const nof_idx *t = d->s.tri + 3 * e[q].tri;
-                int k = 0;
-                while (!((t[k] == e[i].a || t[k] == e[i].b) &&
-                         (t[(k + 1) % 3] == e[i].a || t[(k + 1) % 3] == e[i].b)))
-                    k++;
-                rc = queue_triangle_split(d, e[q].tri, k);
-            }
+            rc = queue_split(d, e[i].a, e[i].b, 0);
             *changed = 1;
         }
         i = j;
@@ -679,7 +739,7 @@ static int recover(deltri *d)
                 return d->h->fail(d->st, rc, "%s", d->h->dt3->error(d->dt));
             if (!too_long)
                 k = split_edge_of(d, t, k);
-            rc = queue_triangle_split(d, i, k);
+            rc = queue_split(d, t[k], t[(k + 1) % 3], 0);
             changed = 1;
         }
         if (!rc && changed && queue_strip_splits(d))
