@@ -852,15 +852,22 @@ static int into_facet(const surf *s, const plc_edge *e, const incidence *in, dou
  * of its lines) and the facet of incidence `g`; -2 when the pair does not apply.  A
  * positive value is an acute wedge, where the equatorial spheres of the two facets'
  * triangles at e reach across to the other facet. */
-static double acute_cos(const surf *s, const plc_edge *e, const incidence *fs, const incidence *g)
+static double wedge_cos(const surf *s, const plc_edge *e, const incidence *fs, const incidence *g,
+                        int g_strip)
 {
     const facet *F = s->f + fs->facet, *G = s->f + g->facet;
     double uf[3], ug[3];
-    if (!F->strip || G->strip || fs->facet == g->facet ||
+    if (!F->strip || G->strip != g_strip || fs->facet == g->facet ||
         !nof3d_strip_long_edge(&F->shape, X(s, e->a), X(s, e->b)) ||
+        (g_strip && !nof3d_strip_long_edge(&G->shape, X(s, e->a), X(s, e->b))) ||
         !into_facet(s, e, fs, uf) || !into_facet(s, e, g, ug))
         return -2;
     return dot3(uf, ug);
+}
+
+static double acute_cos(const surf *s, const plc_edge *e, const incidence *fs, const incidence *g)
+{
+    return wedge_cos(s, e, fs, g, 0);
 }
 
 /* The largest spacing along an edge on a strip line at an acute wedge of angle t with a
@@ -891,6 +898,8 @@ static int discretise_edges(surf *s)
                 s->edge_cap = fmin(s->edge_cap, F->strip_s);
                 for (nof_idx g = q0; g < s->ninc && s->inc[g].edge == i; g++) {
                     double c = acute_cos(s, e, s->inc + q, s->inc + g);
+                    if (!(c > 0))
+                        c = wedge_cos(s, e, s->inc + q, s->inc + g, 1);
                     if (c > 0)
                         s->edge_cap = fmin(s->edge_cap, acute_spacing(F->strip_w, c));
                 }
@@ -1372,6 +1381,66 @@ static int facet_acute_rows(facet_work *w, const incidence *inc, nof_idx ninc)
 enum { STRIP_LFS_PERCENT = 65 };
 #define STRIP_LFS (STRIP_LFS_PERCENT / 100.0)
 
+/* Strip facets at acute wedges with each other (a star prism's tips, chained around it):
+ * in a triangle of width a on one side lies a point of the other side's line at distance w
+ * when w < a cos t, and so on outwards, unless both sides have their lines at the same
+ * distances from the edge.  So every facet of such a chain gets the chain's narrowest
+ * width w0 as a mirrored spacing (lines at k w0 from both of its edges), and the spacing
+ * along the lines is at most w0. */
+static void strips_match_acute(surf *s)
+{
+    nof_idx *up = malloc((size_t)(s->nf ? s->nf : 1) * sizeof *up);
+    double *w0 = malloc((size_t)(s->nf ? s->nf : 1) * sizeof *w0);
+    uint8_t *in = calloc((size_t)(s->nf ? s->nf : 1), 1);
+    if (!up || !w0 || !in) {
+        free(up);
+        free(w0);
+        free(in);
+        return; /* evenly spaced strips: only the matching is lost */
+    }
+    for (nof_idx fi = 0; fi < s->nf; fi++)
+        up[fi] = fi;
+    for (nof_idx q = 0, i0 = 0; q < s->ninc; q++) {
+        if (q > 0 && s->inc[q].edge != s->inc[q - 1].edge)
+            i0 = q;
+        const plc_edge *e = s->e + s->inc[q].edge;
+        for (nof_idx g = i0; g < s->ninc && s->inc[g].edge == s->inc[q].edge; g++)
+            if (wedge_cos(s, e, s->inc + q, s->inc + g, 1) > 0) {
+                nof_idx a = uf_find(up, s->inc[q].facet), b = uf_find(up, s->inc[g].facet);
+                up[a > b ? a : b] = a < b ? a : b;
+                in[s->inc[q].facet] = in[s->inc[g].facet] = 1;
+            }
+    }
+    /* facets of one shape share their lines: one chain */
+    for (nof_idx fi = 0; fi < s->nf; fi++)
+        for (nof_idx gi = fi + 1; gi < s->nf && in[fi]; gi++)
+            if (s->f[gi].strip && nof3d_strip_same_lines(&s->f[gi].shape, &s->f[fi].shape)) {
+                nof_idx a = uf_find(up, fi), b = uf_find(up, gi);
+                up[a > b ? a : b] = a < b ? a : b;
+                in[gi] = 1;
+            }
+    for (nof_idx fi = 0; fi < s->nf; fi++)
+        w0[fi] = HUGE_VAL;
+    for (nof_idx fi = 0; fi < s->nf; fi++)
+        if (in[fi]) {
+            nof_idx r = uf_find(up, fi);
+            w0[r] = fmin(w0[r], s->f[fi].strip_w);
+        }
+    for (nof_idx fi = 0; fi < s->nf; fi++) {
+        facet *F = s->f + fi;
+        if (!in[fi])
+            continue;
+        double w = w0[uf_find(up, fi)], W = nof3d_strip_width(&F->shape);
+        F->shape.mirror_frac = w / W;
+        F->strip_m = nof3d_strip_mirror_count(F->shape.mirror_frac);
+        F->strip_w = w;
+        F->strip_s = fmin(F->strip_s, w);
+    }
+    free(up);
+    free(w0);
+    free(in);
+}
+
 static void strips_prepare(surf *s)
 {
     /* a strip cannot be refined later without leaving its exact planes, so its size always
@@ -1422,6 +1491,7 @@ static void strips_prepare(surf *s)
             }
         }
     }
+    strips_match_acute(s);
 }
 
 static const double *sort_xyz;

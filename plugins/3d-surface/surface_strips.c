@@ -92,11 +92,27 @@ void nof3d_strip_line_point(const nof3d_strip_shape *sh, nof_idx k, nof_idx m, d
     int c[2];
     cross_axes(sh->axis, c);
     const double *p = k == m ? sh->line1 : sh->line0;
+    double t = (double)k / (double)m, f = sh->mirror_frac;
+    if (f > 0) {
+        /* m = 2n + 1 (one middle strip) or 2n + 2 (its two halves, line n + 1 at 1/2) */
+        nof_idx n = m % 2 ? (m - 1) / 2 : (m - 2) / 2;
+        t = k <= n ? (double)k * f : k >= m - n ? 1 - (double)(m - k) * f : 0.5;
+    }
     x[sh->axis] = d;
     for (int i = 0; i < 2; i++)
         x[c[i]] = k == 0 || k == m ? p[c[i]]
-                                   : sh->line0[c[i]] + ((double)k / (double)m) *
-                                                           (sh->line1[c[i]] - sh->line0[c[i]]);
+                                   : sh->line0[c[i]] + t * (sh->line1[c[i]] - sh->line0[c[i]]);
+}
+
+nof_idx nof3d_strip_mirror_count(double f)
+{
+    if (!(f > 0) || f >= 0.5)
+        return 1;
+    double n = floor((1 / f - 1) / 2);
+    if (n > 1e6)
+        n = 1e6;
+    double rest = 1 - 2 * n * f;
+    return (nof_idx)(2 * n + (rest > 2 * f ? 2 : 1));
 }
 
 int nof3d_strip_cross_edge(const nof3d_strip_shape *sh, const double *a, const double *b)

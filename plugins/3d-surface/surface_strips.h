@@ -25,6 +25,11 @@ typedef struct nof3d_strip_shape {
     double line0[3];  /* the two lines (their d coordinate is 0), in canonical order */
     double line1[3];
     double dmin, dmax; /* the facet's extent along d */
+    /* mirrored spacing (a facet at an acute wedge with another strip facet): lines at k
+     * times this fraction of the distance between the lines from both lines, the middle
+     * strip(s) taking the rest, so that the facets at a wedge have their lines at the same
+     * distances from it; 0: evenly spaced */
+    double mirror_frac;
 } nof3d_strip_shape;
 
 /* 1 when the facet with PLC vertices vert[0..nv-1] is an extruded rectangle: its vertices
@@ -42,9 +47,14 @@ int nof3d_strip_on_line0(const nof3d_strip_shape *sh, const double *x);
 double nof3d_strip_width(const nof3d_strip_shape *sh);
 
 /* Point of line k of m at coordinate d along the axis (k = 0 and k = m: the lines
- * themselves, exactly). */
+ * themselves, exactly); evenly spaced, or mirrored (mirror_frac, with m from
+ * nof3d_strip_mirror_count). */
 void nof3d_strip_line_point(const nof3d_strip_shape *sh, nof_idx k, nof_idx m, double d,
                             double *x);
+
+/* The number of strips of a mirrored spacing with fraction f (0 < f <= 1): n lines at k f
+ * from each side and one middle strip, or two halves of it when it is wider than 2 f. */
+nof_idx nof3d_strip_mirror_count(double f);
 
 /* Is ab a cross edge (from one line to the other at one d) / on one of the lines? */
 int nof3d_strip_cross_edge(const nof3d_strip_shape *sh, const double *a, const double *b);

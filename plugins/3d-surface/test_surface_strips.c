@@ -64,6 +64,48 @@ static void test_line_points_exact(void **state)
         }
 }
 
+/* Mirrored spacing: the lines at k w0 from both lines (within rounding), the middle
+ * strip(s) between w0 and 3 w0 wide, the end lines exact, for fractions from 1 to 1e-3. */
+static void test_mirrored_lines(void **state)
+{
+    (void)state;
+    double corner[] = {1.7, 0, 1.5, 1.5, 0, 2, 1.5, 3, 2, 1.7, 3, 1.5};
+    nof_idx v[] = {0, 1, 2, 3};
+    nof3d_strip_shape sh;
+    assert_int_equal(nof3d_strip_detect(corner, v, 4, &sh), 1);
+    assert_int_equal(nof3d_strip_mirror_count(0.6), 1);
+    assert_int_equal(nof3d_strip_mirror_count(0.4), 2);   /* two halves of 1 > 2 * 0.4 */
+    assert_int_equal(nof3d_strip_mirror_count(0.3), 3);   /* 0.3, 0.4, 0.3 */
+    assert_int_equal(nof3d_strip_mirror_count(0.25), 3);  /* 0.25, 0.5, 0.25 */
+    assert_int_equal(nof3d_strip_mirror_count(0.2), 5);   /* 0.2 five times */
+    assert_int_equal(nof3d_strip_mirror_count(0.15), 6);  /* 0.15 twice, 0.2, 0.2, 0.15 twice */
+    double W = nof3d_strip_width(&sh);
+    for (int trial = 0; trial < 200; trial++) {
+        double f = exp(-urand() * log(1000.0));
+        sh.mirror_frac = f;
+        nof_idx m = nof3d_strip_mirror_count(f);
+        double prev[3], x[3];
+        nof3d_strip_line_point(&sh, 0, m, 1, prev);
+        assert_true(prev[0] == sh.line0[0] && prev[2] == sh.line0[2] && prev[1] == 1);
+        double widest = 0, narrowest = HUGE_VAL;
+        for (nof_idx k = 1; k <= m; k++) {
+            nof3d_strip_line_point(&sh, k, m, 1, x);
+            double w = hypot(x[0] - prev[0], x[2] - prev[2]);
+            if (k == 1 || k == m) /* the strips at both lines: w0 (halves for m = 2) */
+                assert_true(m <= 2 || fabs(w - f * W) <= 1e-12 * W);
+            widest = fmax(widest, w);
+            narrowest = fmin(narrowest, w);
+            memcpy(prev, x, sizeof x);
+        }
+        assert_true(x[0] == sh.line1[0] && x[2] == sh.line1[2]);
+        if (m > 1) {
+            assert_true(narrowest >= f * W * (1 - 1e-9));
+            assert_true(widest <= 3 * f * W * (1 + 1e-9) || m == 2);
+        }
+    }
+    sh.mirror_frac = 0;
+}
+
 /* A strip between lines k and k+1 with random points along y: planar, Delaunay, and the
  * edges along the lines Gabriel when the spacing is below the width. */
 static void test_zip_planar_delaunay(void **state)
@@ -129,6 +171,7 @@ int main(void)
         cmocka_unit_test(test_detect),
         cmocka_unit_test(test_line_points_exact),
         cmocka_unit_test(test_zip_planar_delaunay),
+        cmocka_unit_test(test_mirrored_lines),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -31,14 +31,12 @@ if [ ! -x /usr/bin/python3 ] || [ ! -f "$shared/tools/verify/verify.py" ] ||
 fi
 # Known failures (issue 8), by case number; each still runs, with a budget of 2 s (a
 # passing case takes at most 0.5 s of CPU), and is reported as XFAIL, or as XPASS once it
-# passes (then remove it here).  Last survey: 04:00 UTC 2026-12-14, 9 of 200, all with
-# facets that are not axis-parallel: 8 hang where two strip facets meet at an acute
-# wedge (the tips of star prisms, the liner of a trench with sloped walls), where
-# bisection on both sides cannot separate their equatorial spheres, and gen-23, where
-# a cap edge meets a layer interface at a tiny angle and its bisections run into a vertex
-# (a midpoint then coincides with a point).  Whole-strip splits in the recovery and the
-# rows at acute strip/flat wedges in 3d-surface took 6 off this list (15 before).
-xfail_hang="23 32 62 83 131 137 143 185 191"
+# passes (then remove it here).  Last survey: 03:40 UTC 2026-12-14, 2 of 200: trenches
+# with sloped walls, lined (gen-32) or filled (gen-62), whose narrow liner/fill tops meet
+# the sloped walls at acute wedges on both sides; the recovery's repairs still grow there.
+# Whole-strip splits, rows at acute strip/flat wedges, mirrored strips at strip/strip
+# wedges and concentric shells took 13 off this list (15 before).
+xfail_hang="32 62"
 tmp=$(mktemp -d)
 if [ -n "${NOF_E2E_3D_KEEP:-}" ]; then echo "work folder: $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
 if [ -n "${NOF_E2E_3D_SNAPSHOT:-}" ]; then
