@@ -175,6 +175,9 @@ int chk_quality(chk_ctx *c)
         return NOMEM(c);
     int64_t na = 0;
     double amin = INFINITY, amax = -INFINITY;
+    /* 2D: the directions of amin and amax, so that an angle clearly between them needs no
+     * atan2 (the extremes are the same atan2 values as taking every angle's) */
+    double cmin = -1.0, smin = 0.0, cmax = 1.0, smax = 0.0;
     for (int64_t t = 0; t < c->nt; t++) {
         const nof_idx *v = c->tv + t * c->nv;
         double lmax = 0.0, m = measure(c, t), rho;
@@ -188,9 +191,23 @@ int chk_quality(chk_ctx *c)
                              *o = chk_point(c, v[(i + 2) % 3]);
                 per += dist(p, q, 2);
                 double u[2] = {q[0] - p[0], q[1] - p[1]}, w[2] = {o[0] - p[0], o[1] - p[1]};
-                double ang = atan2(fabs(u[0] * w[1] - u[1] * w[0]), u[0] * w[0] + u[1] * w[1]);
-                amin = fmin(amin, ang);
-                amax = fmax(amax, ang);
+                double y = fabs(u[0] * w[1] - u[1] * w[0]), x = u[0] * w[0] + u[1] * w[1];
+                /* (x, y) turns from (cmin, smin) counter-clockwise and from (cmax, smax)
+                 * clockwise by more than rounding: strictly between the extremes */
+                double margin = 1e-9 * (fabs(x) + y);
+                if (cmin * y - smin * x > margin && smax * x - cmax * y > margin)
+                    continue;
+                double ang = atan2(y, x);
+                if (ang < amin) {
+                    amin = ang;
+                    cmin = cos(ang);
+                    smin = sin(ang);
+                }
+                if (ang > amax) {
+                    amax = ang;
+                    cmax = cos(ang);
+                    smax = sin(ang);
+                }
             }
             rho = 2.0 * m / per;
             int obtuse = 0;
