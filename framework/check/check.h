@@ -48,6 +48,12 @@
 #define NOF_CHECK_F_BOX 0x100u         /* has an edge with a negative Box coupling */
 #define NOF_CHECK_F_OBTUSE 0x200u      /* 2D: an angle > 90 degrees */
 
+/* Deviations a verdict may accept (nof_check_options.allow). */
+#define NOF_CHECK_ALLOW_SLIVER_DEVIATIONS 0x1u /* 3D: sliver deviations (check_sliver.c,
+                                                 * docs/check.md) do not fail delaunay */
+/* Largest depth of a sliver deviation, relative to the tetrahedron's longest edge. */
+#define NOF_CHECK_SLIVER_DEPTH 0.05
+
 typedef struct nof_check_options {
     uint32_t checks;            /* NOF_CHECK_* bits; 0 means NOF_CHECK_ALL */
     int32_t want_flags;         /* 1: fill nof_check_report.flags */
@@ -55,6 +61,7 @@ typedef struct nof_check_options {
                                  * nof_read_geometry makes it: points, segments/facet
                                  * triangles as boundary entities, seeds */
     int32_t max_offenders;      /* worst offenders kept per kind; 0 means 10 */
+    uint32_t allow;             /* NOF_CHECK_ALLOW_* bits; 0: every violation fails */
 } nof_check_options;
 
 /* Distribution of a per-element figure. */
@@ -141,6 +148,12 @@ typedef struct nof_check_report {
     int64_t boundary_tested, boundary_violations, boundary_pairs;
     int64_t feature_edges, feature_violations;
     int64_t candidates;          /* (sphere, point) pairs decided exactly */
+    /* 3D: of the violating elements, those whose every point inside is a sliver deviation
+     * (counted whether allowed or not), their pairs and the largest depth / longest edge
+     * (0 when none); sliver_allowed 1 when the verdict accepted them */
+    int64_t sliver_elements, sliver_pairs;
+    double sliver_max_depth;
+    int32_t sliver_allowed;
 
     /* Box method */
     int64_t box_edges, box_negative_interior, box_negative_halves;
@@ -165,6 +178,10 @@ typedef struct nof_check_report {
     int64_t nflags;
     int32_t *flags;
 } nof_check_report;
+
+/* Adds the NOF_CHECK_ALLOW_* bit named name ("sliver-deviations", the spelling of the
+ * CLI's --allow and the pipeline's check.allow) to *bits; NOF_EINVAL for another name. */
+int nof_check_allow_from_name(const char *name, uint32_t *bits);
 
 /* Checks m.  Returns 0 when the checks ran (whatever their verdict: read r->bmcdt), or a
  * negative nof_status when they could not (NOF_EUNSUP for dim not 2/3 or a geometry of

@@ -17,10 +17,13 @@
 typedef struct sphere_query {
     chk_ctx *c;
     int kind;            /* 0 element, 1 facet (diametral / equatorial), 2 feature edge */
+    int64_t t;           /* kind 0: the simplex */
     const nof_idx *v;    /* the vertices of the element / facet / edge */
     int nv;
     double centre[3], r;
     int64_t hits, on;    /* points strictly inside, points on the sphere */
+    int64_t sliver_hits; /* of the hits, sliver deviations (check_sliver.c) */
+    double sliver_depth; /* their largest depth / longest edge */
     nof_check_offender worst;
     int rc;
 } sphere_query;
@@ -50,6 +53,11 @@ static int visit(void *ctx, nof_idx q)
     if (d < 0)
         return 0;
     s->hits++;
+    double sd;
+    if (s->kind == 0 && chk_sliver_deviation(c, s->t, q, s->centre, s->r, &sd)) {
+        s->sliver_hits++;
+        s->sliver_depth = fmax(s->sliver_depth, sd);
+    }
     double dist = 0.0;
     for (int k = 0; k < c->dim; k++)
         dist += (Q[k] - s->centre[k]) * (Q[k] - s->centre[k]);
@@ -182,7 +190,7 @@ static int elements(chk_ctx *c)
     for (int64_t t = 0; t < c->nt; t++) {
         if (c->tsign[t] <= 0)
             continue; /* inverted / degenerate: a validity failure already */
-        sphere_query s = {.c = c, .kind = 0, .v = c->tv + t * c->nv, .nv = c->nv};
+        sphere_query s = {.c = c, .kind = 0, .t = t, .v = c->tv + t * c->nv, .nv = c->nv};
         s.worst.element = chk_orig(c, t);
         s.worst.a = s.worst.b = s.worst.c = NOF_NONE;
         run_query(&s);
@@ -191,11 +199,18 @@ static int elements(chk_ctx *c)
             r->delaunay_elements++;
             r->delaunay_pairs += s.hits;
             chk_flag(c, t, NOF_CHECK_F_DELAUNAY);
+            if (s.sliver_hits == s.hits) {
+                r->sliver_elements++;
+                r->sliver_pairs += s.hits;
+                r->sliver_max_depth = fmax(r->sliver_max_depth, s.sliver_depth);
+            }
             if (chk_offender(c, &r->delaunay_off, &r->n_delaunay_off, &s.worst))
                 return c->err->code;
         }
     }
-    r->delaunay = r->delaunay_elements == 0;
+    r->sliver_allowed = (c->o->allow & NOF_CHECK_ALLOW_SLIVER_DEVIATIONS) != 0;
+    r->delaunay = r->delaunay_elements == 0 ||
+                  (r->sliver_allowed && r->delaunay_elements == r->sliver_elements);
     return 0;
 }
 

@@ -115,6 +115,13 @@ void chk_flag(chk_ctx *c, int64_t t, uint32_t bit);
 int chk_offender(chk_ctx *c, nof_check_offender **list, int32_t *n,
                  const nof_check_offender *o);
 
+/* 1 when the point q strictly inside the circumsphere (centre, r) of simplex t is a
+ * sliver deviation (check_sliver.c: opposite vertex across an interior facet, depth at
+ * most NOF_CHECK_SLIVER_DEPTH of t's longest edge; 3D only); *depth its depth relative
+ * to the longest edge when the first condition holds. */
+int chk_sliver_deviation(const chk_ctx *c, int64_t t, nof_idx q, const double *centre,
+                         double r, double *depth);
+
 int chk_validity(chk_ctx *c);
 int chk_delaunay(chk_ctx *c);
 int chk_conformity(chk_ctx *c);

@@ -120,6 +120,15 @@ cJSON *nof_check_report_json(const nof_check_report *r)
     add_num(de, "feature_edges", (double)r->feature_edges);
     add_num(de, "feature_violations", (double)r->feature_violations);
     add_num(de, "exact_decisions", (double)r->candidates);
+    if (r->dim == 3) {
+        cJSON *sl = cJSON_AddObjectToObject(de, "sliver_deviations");
+        add_num(sl, "elements", (double)r->sliver_elements);
+        add_num(sl, "pairs", (double)r->sliver_pairs);
+        add_num(sl, "max_depth", r->sliver_max_depth);
+        add_num(sl, "bound", NOF_CHECK_SLIVER_DEPTH);
+        cJSON_AddBoolToObject(sl, "allowed", r->sliver_allowed != 0);
+        add_num(de, "real_violating_elements", (double)(r->delaunay_elements - r->sliver_elements));
+    }
     cJSON_AddItemToObject(de, "worst_elements", offenders_json(r->delaunay_off, r->n_delaunay_off));
     cJSON_AddItemToObject(de, "worst_boundary", offenders_json(r->boundary_off, r->n_boundary_off));
     cJSON_AddItemToObject(de, "worst_feature_edges",
@@ -242,6 +251,13 @@ void nof_check_report_print(const nof_check_report *r, FILE *f)
         fprintf(f, "  violating elements %lld (pairs %lld), cospherical pairs %lld",
                 (long long)r->delaunay_elements, (long long)r->delaunay_pairs,
                 (long long)r->cospherical_pairs);
+        if (r->sliver_elements || r->sliver_allowed)
+            fprintf(f, "; of them sliver deviations %lld (pairs %lld, deepest %.3g of the "
+                       "longest edge, bound %g)%s, real violations %lld",
+                    (long long)r->sliver_elements, (long long)r->sliver_pairs,
+                    r->sliver_max_depth, NOF_CHECK_SLIVER_DEPTH,
+                    r->sliver_allowed ? " allowed" : " not allowed",
+                    (long long)(r->delaunay_elements - r->sliver_elements));
         print_worst(f, "elements", r->delaunay_off, r->n_delaunay_off);
     }
     fprintf(f, "\nboundary:    %s", verdict(r->boundary_spheres));

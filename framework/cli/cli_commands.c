@@ -232,6 +232,7 @@ int nof_cli_check(int argc, char **argv)
 {
     const char *mesh_path = NULL, *geom_path = NULL, *require = "bmcdt";
     int json = 0;
+    uint32_t allow = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--geometry") == 0 && i + 1 < argc)
             geom_path = argv[++i];
@@ -239,7 +240,10 @@ int nof_cli_check(int argc, char **argv)
             json = 1;
         else if (strcmp(argv[i], "--require") == 0 && i + 1 < argc)
             require = argv[++i];
-        else if (!mesh_path && argv[i][0] != '-')
+        else if (strcmp(argv[i], "--allow") == 0 && i + 1 < argc) {
+            if (nof_check_allow_from_name(argv[++i], &allow))
+                return usage_error("check", "--allow takes sliver-deviations");
+        } else if (!mesh_path && argv[i][0] != '-')
             mesh_path = argv[i];
         else
             return usage_error("check", "unexpected argument or missing value");
@@ -262,7 +266,7 @@ int nof_cli_check(int argc, char **argv)
         fprintf(stderr, "noffset: %s\n", err.msg);
         return 2;
     }
-    nof_check_options co = {.checks = NOF_CHECK_ALL, .geometry = g};
+    nof_check_options co = {.checks = NOF_CHECK_ALL, .geometry = g, .allow = allow};
     nof_check_report r;
     st = nof_check_mesh(m, &co, &r, &err);
     int rc;

@@ -18,6 +18,7 @@ static void usage(FILE *f)
           "  describe PLUGIN [--markdown] [--plugin-path DIR]\n"
           "                      a plugin's parameters with types, defaults, units and ranges\n"
           "  check MESH [--geometry GEOMETRY] [--json] [--require valid|conforming|bmcdt]\n"
+          "      [--allow sliver-deviations]\n"
           "                      exact BMCDT verification; exit 0 pass, 1 fail, 2 unreadable\n"
           "  bench A.json B.json... [-i GEOMETRY]... [-n RUNS] [--set KEY=VALUE]... [--json]\n"
           "                      run pipelines side by side (each run its own process) and\n"

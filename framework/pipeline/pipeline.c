@@ -38,6 +38,7 @@ typedef struct pipeline {
     const nof_loaded_plugin **plugins;
     nof_params *params;
     int check_require;       /* REQ_* */
+    uint32_t check_allow;    /* NOF_CHECK_ALLOW_* from check.allow */
     int check_given;
     int noutputs;
     output_spec *outputs;
@@ -281,10 +282,10 @@ static int pipeline_load(const nof_run_options *o, pipeline *p, nof_error *err)
     const cJSON *chk = cJSON_GetObjectItemCaseSensitive(j, "check");
     p->check_require = REQ_NONE;
     if (chk) {
-        static const char *const ckeys[] = {"require"};
+        static const char *const ckeys[] = {"require", "allow"};
         if (!cJSON_IsObject(chk))
             return nof_error_set(err, NOF_EINVAL, "%s: check: expected {\"require\": ...}", file);
-        if ((rc = check_keys(chk, "check", ckeys, 1, err))) {
+        if ((rc = check_keys(chk, "check", ckeys, 2, err))) {
             char msg[sizeof err->msg];
             snprintf(msg, sizeof msg, "%s", err->msg);
             nof_error_clear(err);
@@ -304,6 +305,15 @@ static int pipeline_load(const nof_run_options *o, pipeline *p, nof_error *err)
                                      file);
             p->check_require = found;
         }
+        /* "allow": a name or a list of names of deviations the verdict accepts */
+        const cJSON *allow = cJSON_GetObjectItemCaseSensitive(chk, "allow");
+        const cJSON *one = cJSON_IsArray(allow) ? allow->child : allow;
+        for (; one; one = cJSON_IsArray(allow) ? one->next : NULL)
+            if (!cJSON_IsString(one) ||
+                nof_check_allow_from_name(one->valuestring, &p->check_allow))
+                return nof_error_set(err, NOF_EINVAL,
+                                     "%s: check.allow: expected \"sliver-deviations\" (or a "
+                                     "list of it)", file);
     }
     /* outputs: -o replaces them */
     if (o->output) {
@@ -615,7 +625,8 @@ int nof_pipeline_run(const nof_run_options *o, nof_run_result *res, nof_error *e
                 rg.stage, rg.deviation);
     int32_t *flags = NULL;
     if (p.check_given) {
-        nof_check_options co = {.checks = NOF_CHECK_ALL, .want_flags = 1, .geometry = geometry};
+        nof_check_options co = {.checks = NOF_CHECK_ALL, .want_flags = 1, .geometry = geometry,
+                                .allow = p.check_allow};
         double t0 = h->wtime();
         if ((rc = nof_check_mesh(m, &co, &cr, err)))
             goto done;
