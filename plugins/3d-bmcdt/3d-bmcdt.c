@@ -17,8 +17,9 @@
 #include <noffset/noffset.h>
 
 #include "../3d-deltri/deltri_recover.h"
+#include "3d-bmcdt_sliver.h"
 
-enum { P_MAXSTEINER, P_BOX };
+enum { P_MAXSTEINER, P_BOX, P_SLIVER, P_SLIVER_ANGLE, P_SLIVER_DEVIATION };
 
 static const nof_param_decl params[] = {
     [P_MAXSTEINER] = {"maxsteiner", NOF_PT_INT, "", .def = 2000000, .min = 0, .max = 1e9,
@@ -26,6 +27,19 @@ static const nof_param_decl params[] = {
                              "message when it is exhausted"},
     [P_BOX] = {"box", NOF_PT_REAL, "", .def = 3.0, .min = 1.01, .max = 1e6,
                .doc = "size of the enclosing box relative to the bounding box"},
+    [P_SLIVER] = {"sliver_suppression", NOF_PT_BOOL, "", .def = 0,
+                  .doc = "remove slivers by flips that accept small local deviations from "
+                         "Delaunay (thesis 4.7); off: the output is exactly Delaunay"},
+    [P_SLIVER_ANGLE] = {"sliver_min_dihedral", NOF_PT_REAL, "deg", .def = 10.0, .min = 0.0,
+                        .max = 60.0,
+                        .doc = "sliver criterion: a tetrahedron whose smallest dihedral angle "
+                               "is below this is flipped away where the deviation bound allows"},
+    [P_SLIVER_DEVIATION] = {"sliver_max_deviation", NOF_PT_REAL, "", .def = 0.04, .min = 0.0,
+                            .max = 0.045,
+                            .doc = "largest accepted depth (r - |q - centre|) of a vertex q inside "
+                                   "a neighbour's circumsphere, relative to that tetrahedron's "
+                                   "longest edge (noffset check --allow sliver-deviations "
+                                   "accepts up to 0.05; the margin covers rounding)"},
 };
 
 /* The input's distance from a BMCDT: interior faces that are not Delaunay (perturbed
@@ -98,6 +112,37 @@ static int bmcdt_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     h->report(st, "steiner_points", (double)res.steiner);
     h->report(st, "points_added", (double)(m->np - np0));
     h->report(st, "tetrahedra", m->ne);
+    if (h->param_bool(st, P_SLIVER)) {
+        bmcdt_sliver_options so = {.min_dihedral = h->param_real(st, P_SLIVER_ANGLE),
+                                   .max_deviation = h->param_real(st, P_SLIVER_DEVIATION),
+                                   .maxpasses = 10};
+        bmcdt_sliver_result sr;
+        if ((rc = bmcdt_suppress_slivers(h, st, m, &so, &sr)))
+            return rc;
+        h->log(st, NOF_LOG_INFO, "slivers below %g deg: %lld -> %lld (%lld 2-3 and %lld 3-2 "
+               "flips, %d passes); smallest dihedral %.3f -> %.3f deg, 1st percentile %.3f -> "
+               "%.3f deg; tetrahedra with a point in their circumsphere: %lld (%lld pairs), "
+               "deepest %.3g of the longest edge",
+               so.min_dihedral, (long long)sr.before.slivers, (long long)sr.after.slivers,
+               (long long)sr.flips23, (long long)sr.flips32, sr.passes, sr.before.min_dihedral,
+               sr.after.min_dihedral, sr.before.p1_dihedral, sr.after.p1_dihedral,
+               (long long)sr.after.deviation_tets, (long long)sr.after.deviation_pairs,
+               sr.after.max_deviation);
+        if (sr.after.forbidden_tets) /* cannot happen: every flip was tested for it */
+            h->log(st, NOF_LOG_WARN, "%lld tetrahedra with a deviation that is no sliver "
+                   "deviation", (long long)sr.after.forbidden_tets);
+        h->report(st, "slivers_before", (double)sr.before.slivers);
+        h->report(st, "slivers_after", (double)sr.after.slivers);
+        h->report(st, "min_dihedral_before", sr.before.min_dihedral);
+        h->report(st, "min_dihedral_after", sr.after.min_dihedral);
+        h->report(st, "p1_dihedral_before", sr.before.p1_dihedral);
+        h->report(st, "p1_dihedral_after", sr.after.p1_dihedral);
+        h->report(st, "sliver_flips", (double)(sr.flips23 + sr.flips32));
+        h->report(st, "deviation_tetrahedra", (double)sr.after.deviation_tets);
+        h->report(st, "deviation_pairs", (double)sr.after.deviation_pairs);
+        h->report(st, "max_deviation", sr.after.max_deviation);
+        h->report(st, "tetrahedra", m->ne);
+    }
     return 0;
 }
 

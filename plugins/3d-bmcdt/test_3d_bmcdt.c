@@ -152,6 +152,120 @@ static void test_restores_bmcdt_after_cdk_insertions(void **state)
     }
 }
 
+static void sort3(nof_idx *t)
+{
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2 - i; j++)
+            if (t[j] > t[j + 1]) {
+                nof_idx x = t[j];
+                t[j] = t[j + 1];
+                t[j + 1] = x;
+            }
+}
+
+/* The locked faces of m (sorted vertex triples, each once), for comparisons. */
+static int cmp_triple(const void *x, const void *y)
+{
+    const nof_idx *a = x, *b = y;
+    for (int k = 0; k < 3; k++)
+        if (a[k] != b[k])
+            return a[k] < b[k] ? -1 : 1;
+    return 0;
+}
+
+static nof_idx *locked_faces(const nof_mesh *m, nof_idx *n)
+{
+    nof_idx *f = malloc((4 * (size_t)m->ne + 1) * 3 * sizeof *f), k = 0;
+    assert_non_null(f);
+    for (nof_idx e = 0; e < m->ne; e++)
+        for (int j = 0; j < 4; j++) {
+            if (!((m->elock[e] >> j) & 1u))
+                continue;
+            nof_idx *t = f + 3 * k++;
+            for (int i = 0, q = 0; i < 4; i++)
+                if (i != j)
+                    t[q++] = m->elem[4 * e + i];
+            sort3(t);
+        }
+    qsort(f, (size_t)k, 3 * sizeof *f, cmp_triple);
+    nof_idx u = 0;
+    for (nof_idx i = 0; i < k; i++)
+        if (u == 0 || cmp_triple(f + 3 * i, f + 3 * (u - 1)))
+            memmove(f + 3 * u++, f + 3 * i, 3 * sizeof *f);
+    *n = u;
+    return f;
+}
+
+/* Points of a slightly jittered lattice make slivers in masses (near-cospherical
+ * octets).  With sliver_suppression the output must be a valid, conforming mesh with the
+ * same locked faces, the regions' exact volumes, fewer slivers, and Delaunay up to the
+ * deviations the check lists as sliver deviations: exactly those the stage reports, all
+ * of them accepted with --allow sliver-deviations, none without. */
+static void test_sliver_suppression(void **state)
+{
+    (void)state;
+    const nof_host *h = nof_host_get();
+    double a = 0.45;
+    nof_mesh *base = side_by_side(a);
+    nof_mesh *g = nof_mesh_clone(base);
+    assert_non_null(g);
+    rng_state = 7;
+    for (int i = 1; i < 10; i++)
+        for (int j = 1; j < 10; j++)
+            for (int k = 1; k < 10; k++) {
+                double x[3] = {0.1 * i + 1e-4 * (urand() - 0.5), 0.1 * j + 1e-4 * (urand() - 0.5),
+                               0.1 * k + 1e-4 * (urand() - 0.5)};
+                if (fabs(x[0] - a) < 0.02)
+                    continue;
+                assert_int_equal(nof_mesh_add_point(base, x, NOF_LAYER_NONE, NOF_NONE, 0, NULL),
+                                 0);
+            }
+    nof_mesh *plain = nof_mesh_clone(base), *m = nof_mesh_clone(base);
+    assert_non_null(plain);
+    assert_non_null(m);
+    nof_stage *st = stage(plain, NULL);
+    assert_int_equal(nof_plugin_entry()->run(h, st, plain), 0);
+    nof_stage_destroy(st);
+    st = stage(m, "{\"sliver_suppression\": true, \"sliver_min_dihedral\": 15}");
+    assert_int_equal(nof_plugin_entry()->run(h, st, m), 0);
+    double before = nof_stage_figure(st, "slivers_before"), after = nof_stage_figure(st, "slivers_after");
+    double flips = nof_stage_figure(st, "sliver_flips");
+    double dev = nof_stage_figure(st, "deviation_tetrahedra");
+    double maxdev = nof_stage_figure(st, "max_deviation");
+    nof_stage_destroy(st);
+    assert_true(before > 0 && flips > 0 && after < before);
+    assert_true(dev > 0 && maxdev > 0 && maxdev <= 0.045);
+    /* the same points and surface: suppression only flips, never touches a locked face */
+    assert_int_equal(m->np, plain->np);
+    assert_int_equal(m->nb, plain->nb);
+    nof_idx nl0, nl1;
+    nof_idx *l0 = locked_faces(plain, &nl0), *l1 = locked_faces(m, &nl1);
+    assert_int_equal(nl0, nl1);
+    assert_true(nl0 > 0);
+    assert_memory_equal(l0, l1, 3 * (size_t)nl0 * sizeof *l0);
+    free(l0);
+    free(l1);
+    double v1, v2;
+    assert_true(check_bmcdt(plain, g, &v1, &v2));
+    assert_false(check_bmcdt(m, g, &v1, &v2)); /* strict: the deviations fail it */
+    assert_true(fabs(v1 - a) < 1e-12 && fabs(v2 - (1 - a)) < 1e-12);
+    nof_check_options o = {.geometry = g, .allow = NOF_CHECK_ALLOW_SLIVER_DEVIATIONS};
+    nof_check_report r;
+    nof_error err = {0};
+    assert_int_equal(nof_check_mesh(m, &o, &r, &err), 0);
+    assert_int_equal(r.valid, 1);
+    assert_int_equal(r.conforming, 1);
+    assert_int_equal(r.boundary_spheres, 1);
+    assert_int_equal(r.sliver_elements, (int64_t)dev);
+    assert_int_equal(r.delaunay_elements, r.sliver_elements);
+    assert_int_equal(r.bmcdt, 1);
+    nof_check_report_free(&r);
+    nof_mesh_free(plain);
+    nof_mesh_free(m);
+    nof_mesh_free(base);
+    nof_mesh_free(g);
+}
+
 static void test_refuses_meshes_without_surface(void **state)
 {
     (void)state;
@@ -172,6 +286,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_restores_bmcdt_after_cdk_insertions),
+        cmocka_unit_test(test_sliver_suppression),
         cmocka_unit_test(test_refuses_meshes_without_surface),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
