@@ -16,6 +16,8 @@ for pipe in "$TOP"/pipelines/*.json; do
     dim=$($PY -c "import json,sys; print(json.load(open(sys.argv[1]))['dimension'])" "$pipe")
     # pipelines over point sets (.node input) are exercised by their own tests
     case "$pname" in *-delaunay) continue ;; esac
+    # sliver suppression leaves listed deviations from Delaunay: tests/e2e/3d-slivers.sh
+    case "$pname" in *-slivers) continue ;; esac
     req=$($PY -c "import json,sys; print(json.load(open(sys.argv[1])).get('check',{}).get('require','none'))" "$pipe")
     for geo in "$GEO"/*.poly; do
         g=$(basename "$geo" .poly)
