@@ -314,20 +314,34 @@ static int edge_ring(const sliver_ctx *s, nof_idx t, nof_idx a, nof_idx b, nof_i
 }
 
 typedef struct flip_choice {
-    int kind; /* 0 none, 2: 2-3 flip of face code, 3: 3-2 flip of edge a-b */
-    nof_idx face, a, b, d, e, w[3];
+    int kind; /* 2: 2-3 flip of face w with apexes d, e; 3: 3-2 flip of edge a-b, ring w */
+    nof_idx a, b, d, e, w[3];
     double quality;
 } flip_choice;
 
-/* The best flip that removes tetrahedron t (live, smallest dihedral q0), or kind 0. */
-static flip_choice best_flip(const sliver_ctx *s, nof_idx t, double q0)
+/* Inserts c into the list cand[0..*n) sorted by decreasing quality (ties keep the order
+ * of discovery: deterministic). */
+static void add_candidate(flip_choice *cand, int *n, const flip_choice *c)
 {
-    flip_choice best = {0};
-    best.quality = q0;
+    int i = (*n)++;
+    while (i > 0 && cand[i - 1].quality < c->quality) {
+        cand[i] = cand[i - 1];
+        i--;
+    }
+    cand[i] = *c;
+}
+
+/* The flips that would remove tetrahedron t (live, smallest dihedral q0) and raise the
+ * smallest dihedral angle of the tetrahedra they replace, best first: at most 4 2-3
+ * flips of its faces and 6 3-2 flips of its edges.  Whether a flip is possible (convex)
+ * is the kernel's exact decision when it is tried. */
+static int flip_candidates(const sliver_ctx *s, nof_idx t, double q0, flip_choice cand[10])
+{
+    int nc = 0;
     nof_idx v[4], n[4];
     uint32_t lock;
     if (s->h->dt3->tet(s->dt, t, v, n, &lock))
-        return best;
+        return 0;
     int32_t region = s->h->dt3->tet_region(s->dt, t);
     for (int f = 0; f < 4; f++) { /* 2-3 flips of the unlocked interior faces */
         nof_idx u = n[f] >> 2, uv[4], un[4];
@@ -342,10 +356,11 @@ static flip_choice best_flip(const sliver_ctx *s, nof_idx t, double q0)
         double old = fmin(q0, tet_quality(s, uv[0], uv[1], uv[2], uv[3])), q = INFINITY;
         for (int i = 0; i < 3; i++)
             q = fmin(q, tet_quality(s, w[i], w[(i + 1) % 3], d, e));
-        if (q > old && q > best.quality) {
-            best = (flip_choice){.kind = 2, .face = 4 * t + f, .d = d, .e = e, .quality = q};
+        if (q > old) {
+            flip_choice c = {.kind = 2, .d = d, .e = e, .quality = q};
             for (int i = 0; i < 3; i++)
-                best.w[i] = w[i];
+                c.w[i] = w[i];
+            add_candidate(cand, &nc, &c);
         }
     }
     static const int E[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
@@ -357,13 +372,14 @@ static flip_choice best_flip(const sliver_ctx *s, nof_idx t, double q0)
         for (int i = 0; i < 3; i++)
             old = fmin(old, tet_quality(s, a, b, rv[i], rv[(i + 1) % 3]));
         q = fmin(tet_quality(s, rv[0], rv[1], rv[2], a), tet_quality(s, rv[0], rv[1], rv[2], b));
-        if (q > old && q > best.quality) {
-            best = (flip_choice){.kind = 3, .a = a, .b = b, .quality = q};
+        if (q > old) {
+            flip_choice c = {.kind = 3, .a = a, .b = b, .quality = q};
             for (int i = 0; i < 3; i++)
-                best.w[i] = rv[i];
+                c.w[i] = rv[i];
+            add_candidate(cand, &nc, &c);
         }
     }
-    return best;
+    return nc;
 }
 
 /* Applies the flip; keeps it when its deviations are acceptable, else undoes it by the
@@ -373,7 +389,18 @@ static int apply_flip(const sliver_ctx *s, const flip_choice *c)
     const nof_dt3_api *K = s->h->dt3;
     nof_idx tets[3], rv[3], t;
     if (c->kind == 2) {
-        if (K->flip23(s->dt, c->face))
+        /* slots move when an earlier candidate was tried and undone: find the face again */
+        nof_idx face, v[4], n[4];
+        uint32_t lock;
+        if (K->find_face(s->dt, c->w[0], c->w[1], c->w[2], &face) || face == NOF_NONE ||
+            K->tet(s->dt, face >> 2, v, n, &lock) || n[face & 3] == NOF_NONE)
+            return 0;
+        nof_idx apex = v[face & 3], other[4];
+        if (K->tet(s->dt, n[face & 3] >> 2, other, v, &lock))
+            return 0;
+        nof_idx across = other[n[face & 3] & 3];
+        if (!((apex == c->d && across == c->e) || (apex == c->e && across == c->d)) ||
+            K->flip23(s->dt, face))
             return 0;
         /* the new tetrahedra are the three around the new edge d-e */
         if (!K->find_edge(s->dt, c->d, c->e, &t) && t != NOF_NONE &&
@@ -468,10 +495,14 @@ int bmcdt_suppress_slivers(const nof_host *h, nof_stage *st, nof_mesh *m,
             double q0 = tet_quality(&s, v[0], v[1], v[2], v[3]);
             if (!(q0 < opt->min_dihedral))
                 continue;
-            flip_choice c = best_flip(&s, t, q0);
-            if (c.kind && apply_flip(&s, &c)) {
+            flip_choice cand[10];
+            int nc = flip_candidates(&s, t, q0, cand);
+            int i = 0;
+            while (i < nc && !apply_flip(&s, &cand[i]))
+                i++;
+            if (i < nc) {
                 kept++;
-                if (c.kind == 2)
+                if (cand[i].kind == 2)
                     res->flips23++;
                 else
                     res->flips32++;
