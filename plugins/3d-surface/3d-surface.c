@@ -880,7 +880,85 @@ static double acute_spacing(double w, double cos_t)
     return 0.9 * 2 * w * sqrt(1 - cos_t);
 }
 
-static int discretise_edges(surf *s)
+/* An acute wedge between a strip facet and a flat facet at a PLC edge: the incidences. */
+typedef struct acute_rec {
+    nof_idx edge, strip_inc, flat_inc;
+} acute_rec;
+
+/* The acute strip/flat wedges (s->inc in edge order); *out is allocated. */
+static int acute_wedges(const surf *s, acute_rec **out, nof_idx *nout)
+{
+    nof_idx n = 0, cap = 0;
+    *out = NULL;
+    for (nof_idx q = 0; q < s->ninc;) {
+        nof_idx q1 = q;
+        while (q1 < s->ninc && s->inc[q1].edge == s->inc[q].edge)
+            q1++;
+        for (nof_idx f = q; f < q1; f++)
+            for (nof_idx g = q; g < q1; g++)
+                if (acute_cos(s, s->e + s->inc[q].edge, s->inc + f, s->inc + g) > 0) {
+                    if (nof_array_reserve((void **)out, &cap, n + 1, sizeof **out))
+                        return NOF_ENOMEM;
+                    (*out)[n++] = (acute_rec){s->inc[q].edge, f, g};
+                }
+        q = q1;
+    }
+    *nout = n;
+    return 0;
+}
+
+/* A flat facet's edge E that starts at an end of an acute strip/flat edge e and runs
+ * along the flat facet's row direction there (the end of a rectangle at a sloped wall)
+ * gets the row point itself (the row at e stops short of its ends: a row point on the
+ * facet's border is not insertable, and without it the corner triangle's equatorial sphere
+ * reaches the strip's first line).  Returns the number of parameters along E (from E->a,
+ * ascending, at most 2) written to t.  q0: E's first incidence (s->inc in edge order). */
+static int acute_row_params(const surf *s, const acute_rec *ac, nof_idx nac, nof_idx E,
+                            nof_idx q0, double *t)
+{
+    const plc_edge *pe = s->e + E;
+    int n = 0;
+    for (nof_idx i = 0; i < nac && n < 2; i++) {
+        const plc_edge *e = s->e + ac[i].edge;
+        int shared = e->a == pe->a || e->b == pe->a ? 0 : e->a == pe->b || e->b == pe->b ? 1 : -1;
+        if (ac[i].edge == E || shared < 0)
+            continue;
+        const incidence *g = s->inc + ac[i].flat_inc;
+        int on_flat = 0; /* is E an edge of the flat facet? */
+        for (nof_idx r = q0; r < s->ninc && s->inc[r].edge == E; r++)
+            on_flat |= s->inc[r].facet == g->facet;
+        double u[3];
+        if (!on_flat || !into_facet(s, e, g, u))
+            continue;
+        const double *v = X(s, shared ? pe->b : pe->a), *o = X(s, shared ? pe->a : pe->b);
+        double w = s->f[s->inc[ac[i].strip_inc].facet].strip_w, d[3], r3[3];
+        sub3(o, v, d);
+        double dd = dot3(d, d), off = 0;
+        for (int k = 0; k < 3; k++)
+            r3[k] = w * u[k];
+        double along = dot3(r3, d) / dd;
+        for (int k = 0; k < 3; k++) {
+            double c = r3[k] - along * d[k];
+            off += c * c;
+        }
+        if (!(along > 0 && along < 2.0 / 3) || off > 1e-18 * dd)
+            continue; /* not along E, or the rest of E would be shorter than half the width */
+        double ta = shared ? 1 - along : along;
+        int dup = 0;
+        for (int k = 0; k < n; k++)
+            dup |= fabs(t[k] - ta) < 1e-9;
+        if (!dup)
+            t[n++] = ta;
+    }
+    if (n == 2 && t[0] > t[1]) {
+        double x = t[0];
+        t[0] = t[1];
+        t[1] = x;
+    }
+    return n;
+}
+
+static int discretise_edges_with(surf *s, const acute_rec *ac, nof_idx nac)
 {
     for (nof_idx i = 0, q = 0; i < s->ne; i++) {
         plc_edge *e = s->e + i;
@@ -916,16 +994,50 @@ static int discretise_edges(surf *s)
         nof_idx *list, nl;
         if (untouched_prims(s, &list, &nl))
             return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
-        double h01[2] = {fmin(size_at(s, list, nl, X(s, e->a)), s->edge_cap),
-                         fmin(size_at(s, list, nl, X(s, e->b)), s->edge_cap)};
+        /* pieces between the row points forced on it (acute_row_params), each bisected */
+        double t[4] = {0, 0, 0, 1};
+        int nt = 1 + acute_row_params(s, ac, nac, i, q0, t + 1);
+        t[nt] = 1;
         e->off = s->npts;
-        int rc = bisect_edge(s, e, list, nl, 0, 1, h01, 0);
+        int rc = 0;
+        for (int k = 0; k < nt && !rc; k++) {
+            double x0[3], x1[3]; /* the edge's own ends exactly */
+            edge_point(s, e, t[k], x0);
+            edge_point(s, e, t[k + 1], x1);
+            if (k == 0)
+                memcpy(x0, X(s, e->a), sizeof x0);
+            if (k + 1 == nt)
+                memcpy(x1, X(s, e->b), sizeof x1);
+            double h01[2] = {fmin(size_at(s, list, nl, x0), s->edge_cap),
+                             fmin(size_at(s, list, nl, x1), s->edge_cap)};
+            rc = bisect_edge(s, e, list, nl, t[k], t[k + 1], h01, 0);
+            nof_idx id;
+            if (!rc && k + 1 < nt && !(rc = push_point(s, x1, &id))) {
+                if (nof_array_reserve((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
+                    rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+                else
+                    s->pts[s->npts++] = id;
+            }
+        }
         e->n = s->npts - e->off;
         free(list);
         if (rc)
             return rc;
     }
     return 0;
+}
+
+static int discretise_edges(surf *s)
+{
+    acute_rec *ac;
+    nof_idx nac = 0;
+    if (acute_wedges(s, &ac, &nac)) {
+        free(ac);
+        return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+    }
+    int rc = discretise_edges_with(s, ac, nac);
+    free(ac);
+    return rc;
 }
 
 /* ---- one facet ---- */

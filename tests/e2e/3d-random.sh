@@ -31,12 +31,9 @@ if [ ! -x /usr/bin/python3 ] || [ ! -f "$shared/tools/verify/verify.py" ] ||
 fi
 # Known failures (issue 8), by case number; each still runs, with a budget of 2 s (a
 # passing case takes at most 0.5 s of CPU), and is reported as XFAIL, or as XPASS once it
-# passes (then remove it here).  Last survey: 03:40 UTC 2026-12-14, 2 of 200: trenches
-# with sloped walls, lined (gen-32) or filled (gen-62), whose narrow liner/fill tops meet
-# the sloped walls at acute wedges on both sides; the recovery's repairs still grow there.
-# Whole-strip splits, rows at acute strip/flat wedges, mirrored strips at strip/strip
-# wedges and concentric shells took 13 off this list (15 before).
-xfail_hang="32 62"
+# passes (then remove it here).  Last survey: 03:55 UTC 2026-12-14, none of 200 (and none
+# of cases 200..499); 15 at 01:30, all at acute wedges of sloped facets or small angles.
+xfail_hang=""
 tmp=$(mktemp -d)
 if [ -n "${NOF_E2E_3D_KEEP:-}" ]; then echo "work folder: $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
 if [ -n "${NOF_E2E_3D_SNAPSHOT:-}" ]; then
