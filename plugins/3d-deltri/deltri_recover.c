@@ -716,14 +716,62 @@ static double hglob(deltri *d, int32_t marker, int32_t left, int32_t right)
     return bs.hglob;
 }
 
+/* Repairs that grow by half again, pass after pass, do not converge (a facet whose rounded
+ * points can never be made coplanar: sloped, but neither axis-aligned nor an exact strip):
+ * the stage stops with the facet that needs most of them instead of running into the
+ * Steiner budget. */
+enum { DIVERGE_PASSES = 12, DIVERGE_STEINER = 20000 };
+
+static int diverged(deltri *d, int64_t repairs, int pass)
+{
+    nof_idx nf = 0;
+    for (nof_idx i = 0; i < d->s.n; i++)
+        if (d->s.facet[i] >= 0 && (nof_idx)d->s.facet[i] + 1 > nf)
+            nf = (nof_idx)d->s.facet[i] + 1;
+    int64_t *count = calloc((size_t)(nf ? nf : 1), sizeof *count);
+    if (!count)
+        return d->h->fail(d->st, NOF_ENOMEM, "out of memory");
+    /* the surface triangles at a queued split, by facet */
+    qsort(d->sp, (size_t)d->nsp, sizeof *d->sp, cmp_split);
+    for (nof_idx j = 0; j < d->s.n; j++)
+        for (int k = 0; k < 3 && d->s.facet[j] >= 0; k++) {
+            const nof_idx *t = d->s.tri + 3 * j;
+            nof_idx a = t[k], b = t[(k + 1) % 3];
+            split_rec key = {a < b ? a : b, a < b ? b : a, 0, 0};
+            if (bsearch(&key, d->sp, (size_t)d->nsp, sizeof *d->sp, cmp_split)) {
+                count[d->s.facet[j]]++;
+                break;
+            }
+        }
+    nof_idx worst = 0;
+    for (nof_idx f = 1; f < nf; f++)
+        if (count[f] > count[worst])
+            worst = f;
+    int32_t marker = 0;
+    for (nof_idx i = 0; i < d->s.n; i++)
+        if (d->s.facet[i] == (int32_t)worst) {
+            marker = d->s.marker[i];
+            break;
+        }
+    free(count);
+    return d->h->fail(d->st, NOF_EALGO, "boundary recovery does not converge: %lld repairs in "
+                      "pass %d after %d passes of growth, %lld Steiner points; most at input "
+                      "facet %d (marker %d): a sloped facet that is neither axis-aligned nor an "
+                      "extruded strip (docs/3d.md) cannot be made exactly planar", (long long)repairs,
+                      pass, (int)DIVERGE_PASSES, (long long)d->steiner, (int)worst, (int)marker);
+}
+
 static int recover(deltri *d)
 {
     d->all_dirty = 1;
+    int64_t last_repairs = 0;
+    int growing = 0;
     for (int changed = 1, pass = 0; changed; pass++) {
         changed = 0;
         d->h->log(d->st, NOF_LOG_DEBUG, "recovery pass %d: %d surface triangles, %lld Steiner "
                   "points", pass, (int)d->s.n, (long long)d->steiner);
         int rc = flip_surface(d);
+        int64_t hglob_splits = 0;
         if (!rc)
             rc = fold_pass(d, &changed);
         for (nof_idx i = 0; i < d->s.n && !rc; i++) {
@@ -740,10 +788,16 @@ static int recover(deltri *d)
             if (!too_long)
                 k = split_edge_of(d, t, k);
             rc = queue_split(d, t[k], t[(k + 1) % 3], 0);
+            hglob_splits += too_long;
             changed = 1;
         }
         if (!rc && changed && queue_strip_splits(d))
             rc = d->h->fail(d->st, NOF_ENOMEM, "out of memory");
+        int64_t repairs = (int64_t)d->nsp - hglob_splits; /* hglob refinement grows legitimately */
+        growing = last_repairs > 0 && repairs > last_repairs + last_repairs / 2 ? growing + 1 : 0;
+        last_repairs = repairs;
+        if (!rc && growing >= DIVERGE_PASSES && d->steiner > DIVERGE_STEINER)
+            return diverged(d, repairs, pass);
         nof_idx id0 = d->h->dt3->npoints(d->dt);
         if (!rc && changed)
             rc = apply_splits(d);

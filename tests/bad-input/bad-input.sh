@@ -74,6 +74,10 @@ case_ "non-closed region (dangling segment)" 2 "dangling.poly" run "$WORK/good.j
 case_ "region point outside" 2 "outside" run "$WORK/good.json" -i "$D/outside-seed.poly"
 case_ "malformed sidecar" 2 "badsidecar.json" run "$WORK/good.json" -i "$D/badsidecar.poly"
 case_ "marker missing from sidecar" 2 "marker 1 is not in" run "$WORK/good.json" -i "$D/unknownmarker.poly"
+# a geometry the 3D flow cannot mesh exactly (sloped facets that are not extruded strips):
+# the recovery must stop (in seconds, not at its Steiner budget) naming the facet
+case_ "3D sloped facet that is no strip" 1 "boundary recovery does not converge" \
+    run "$TOP/pipelines/3d-isotropic.json" -i "$D/pyramid.poly" -q
 
 # --- plugins ---
 pf() { printf '{"dimension": 2, "plugin_path": ["%s"], "stages": [{"plugin": "%s"}]}\n' "$FIX" "$1" >"$WORK/$1.json"; echo "$WORK/$1.json"; }
