@@ -59,4 +59,25 @@ for g in cube-corner ecl-bipolar; do
     *) bad "$g: verify.py" "$(tail -n 3 "$WORK/v")" ;;
     esac
 done
+# unseen geometries: the first cases of the randomized 3D suite (one of each kind); the
+# run's own check (allow sliver-deviations) must pass and the stage and the check must
+# count the same deviations
+"$PY" "$TOP/tests/e2e/3d-random-geometry.py" "$WORK/rnd" 0 6 >/dev/null 2>&1 ||
+    bad "3d-random-geometry.py failed"
+for k in 0 1 2 3 4 5; do
+    geo="$WORK/rnd/gen-$k.poly"
+    [ -f "$geo" ] || continue
+    if timeout 60 "$NOFFSET" run "$PIPE" -i "$geo" -o none -q --report "$WORK/r.json" \
+        >"$WORK/log" 2>&1; then
+        dev=$(jget "$WORK/r.json" stages.3.figures.deviation_tetrahedra)
+        sl=$(jget "$WORK/r.json" check.delaunay.sliver_deviations.elements)
+        if [ "$(printf '%.0f' "$dev")" = "$(printf '%.0f' "$sl")" ]; then
+            ok "gen-$k: check passed, $sl sliver deviations"
+        else
+            bad "gen-$k: the stage counts $dev deviations, the check $sl"
+        fi
+    else
+        bad "gen-$k: run failed" "$(tail -n 3 "$WORK/log")"
+    fi
+done
 finish
