@@ -16,6 +16,7 @@
 #include "delaunay2d/delaunay2d_impl.h"
 #include "predicates/predicates.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 #define HILBERT_BITS 28
 #define BRIO_MAX_ROUND 24
@@ -167,7 +168,7 @@ static int radix_sort(sort_item *a, size_t n)
     radix_job job = {a, b, n, 1, {{0}}, &barrier};
     radix_part part[2] = {{&job, 0}, {&job, 1}};
     pthread_t t;
-    if (n >= DT2_PARALLEL_MIN && dt2_two_threads() && pthread_barrier_init(&barrier, NULL, 2) == 0) {
+    if (n >= DT2_PARALLEL_MIN && nof_two_cpus() && pthread_barrier_init(&barrier, NULL, 2) == 0) {
         job.nparts = 2;
         if (pthread_create(&t, NULL, radix_sort_part, &part[1]) == 0) {
             radix_sort_part(&part[0]);
@@ -232,7 +233,7 @@ static int brio_order(const double *xy, nof_idx first, nof_idx n, nof_idx *order
     key_job half[2] = {{xy, {lo[0], lo[1]}, {scale[0], scale[1]}, &ht, items, first, 0, n / 2},
                        {xy, {lo[0], lo[1]}, {scale[0], scale[1]}, &ht, items, first, n / 2, n}};
     if (n >= DT2_PARALLEL_MIN)
-        dt2_run_pair(make_keys, &half[0], &half[1]);
+        nof_run_pair(make_keys, &half[0], &half[1]);
     else {
         half[0].to = n;
         make_keys(&half[0]);
@@ -429,7 +430,7 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
     size_t ntv = 3 * (size_t)dt->nt;
     renumber_job rn[2] = {{dt->tv, order, first, 0, ntv / 2}, {dt->tv, order, first, ntv / 2, ntv}};
     if (n >= DT2_PARALLEL_MIN)
-        dt2_run_pair(renumber, &rn[0], &rn[1]);
+        nof_run_pair(renumber, &rn[0], &rn[1]);
     else {
         rn[0].to = ntv;
         renumber(&rn[0]);

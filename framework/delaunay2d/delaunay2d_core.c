@@ -5,14 +5,11 @@
  * convex hull lies in an infinite triangle, splitting it is the same code as splitting a
  * finite one, and the flips of infinite edges that follow restore the hull's convexity.
  */
-#define _GNU_SOURCE /* sched_getaffinity */
 #include <math.h>
-#include <sched.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <pthread.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -78,26 +75,6 @@ void dt2_advise_huge(void *p, size_t bytes)
     (void)p;
     (void)bytes;
 #endif
-}
-
-int dt2_two_threads(void)
-{
-    /* the processors this thread may run on (a CPU set or container limit counts) */
-    cpu_set_t set;
-    return sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) >= 2
-                                                       : sysconf(_SC_NPROCESSORS_ONLN) >= 2;
-}
-
-void dt2_run_pair(void *(*fn)(void *), void *a, void *b)
-{
-    pthread_t t;
-    if (!dt2_two_threads() || pthread_create(&t, NULL, fn, a) != 0) {
-        fn(a);
-        fn(b);
-        return;
-    }
-    fn(b);
-    pthread_join(t, NULL);
 }
 
 /* Capacity growth: exact when asked for a large block, doubling for one-by-one growth. */

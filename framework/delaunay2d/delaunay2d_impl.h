@@ -85,11 +85,6 @@ void dt2_advise_huge(void *p, size_t bytes);
 /* Bulk work on large inputs (the bulk insertion's ordering and renumbering, the export)
  * runs in two halves at once.  Below this many items a thread costs more than it saves. */
 #define DT2_PARALLEL_MIN 50000
-/* 1 when the machine has a second processor. */
-int dt2_two_threads(void);
-/* fn(a) on a second thread and fn(b) on this one, both done on return (both here when
- * there is one processor or no thread can be started); the halves never depend on which. */
-void dt2_run_pair(void *(*fn)(void *), void *a, void *b);
 int dt2_reserve_vertices(nof_dt2 *dt, nof_idx nv);
 int dt2_reserve_triangles(nof_dt2 *dt, nof_idx nt);
 int dt2_stack_push(nof_dt2 *dt, nof_idx h);

@@ -7,6 +7,7 @@
 #include "mesh/mesh.h"
 #include "predicates/predicates.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 static int ensure_labels(nof_dt2 *dt)
 {
@@ -349,7 +350,7 @@ int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
     nof_idx mid = (nof_idx)(64 * (nw / 2));
     export_job half[2] = {{dt, m, &ks, 0, mid}, {dt, m, &ks, mid, dt->nt}};
     if (dt->nt >= DT2_PARALLEL_MIN)
-        dt2_run_pair(export_elements, &half[0], &half[1]);
+        nof_run_pair(export_elements, &half[0], &half[1]);
     else {
         half[0].to = dt->nt;
         export_elements(&half[0]);

@@ -7,6 +7,7 @@
 #include "delaunay3d/delaunay3d_impl.h"
 #include "mesh/mesh.h"
 #include "predicates/predicates.h"
+#include "util/parallel.h"
 
 nof_dt3 *nof_dt3_create(void)
 {
@@ -405,7 +406,7 @@ int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
                           {dt, m, live, before, nw / 2, nw, region, 0}};
     int two = dt->nslots >= DT3_PARALLEL_MIN;
     if (two)
-        dt3_run_pair(export_half, &half[0], &half[1]);
+        nof_run_pair(export_half, &half[0], &half[1]);
     else {
         half[0].w1 = nw;
         export_half(&half[0]);
@@ -418,7 +419,7 @@ int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
     m->ne = ne;
     half[0].pass = half[1].pass = 1;
     if (two)
-        dt3_run_pair(export_half, &half[0], &half[1]);
+        nof_run_pair(export_half, &half[0], &half[1]);
     else
         export_half(&half[0]);
     free(live);

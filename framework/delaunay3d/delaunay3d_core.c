@@ -1,9 +1,6 @@
 /* The 3D Delaunay kernel's shared machinery: storage, the perturbed predicates, point
  * location, the cavity fill used by both the Bowyer-Watson and the constrained kernel. */
-#define _GNU_SOURCE /* sched_getaffinity */
 #include <math.h>
-#include <pthread.h>
-#include <sched.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -52,26 +49,6 @@ void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes)
         memcpy(q, p, old_bytes < new_bytes ? old_bytes : new_bytes);
     free(p);
     return q;
-}
-
-int dt3_two_threads(void)
-{
-    /* the processors this thread may run on (a CPU set or container limit counts) */
-    cpu_set_t set;
-    return sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) >= 2
-                                                       : sysconf(_SC_NPROCESSORS_ONLN) >= 2;
-}
-
-void dt3_run_pair(void *(*fn)(void *), void *a, void *b)
-{
-    pthread_t t;
-    if (!dt3_two_threads() || pthread_create(&t, NULL, fn, a) != 0) {
-        fn(a);
-        fn(b);
-        return;
-    }
-    fn(b);
-    pthread_join(t, NULL);
 }
 
 void dt3_big_free(void *p) { free(p); }

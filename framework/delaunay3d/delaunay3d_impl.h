@@ -136,11 +136,6 @@ void dt3_advise_huge(void *p, size_t bytes);
 /* Bulk work on large inputs (BRIO keys, export) runs in two halves at once; below this
  * many items a thread costs more than it saves. */
 #define DT3_PARALLEL_MIN 50000
-/* 1 when this thread may run on a second processor. */
-int dt3_two_threads(void);
-/* fn(a) on a second thread and fn(b) on this one, both done on return (both here when
- * there is one processor or no thread starts); the halves never depend on which. */
-void dt3_run_pair(void *(*fn)(void *), void *a, void *b);
 
 /* ---- the perturbed conflict test, inline: it is the inner loop of every insertion ---- */
 

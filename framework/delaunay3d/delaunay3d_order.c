@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "delaunay3d/delaunay3d_impl.h"
+#include "util/parallel.h"
 
 #define HILBERT_BITS 16 /* per axis: 48-bit keys, 65536 cells an axis (ample for ordering) */
 
@@ -161,7 +162,7 @@ int dt3_brio_order(const double *xyz, nof_idx n, nof_idx *order)
     key_job half[2] = {{xyz, order, rec, 0, total / 2, lo, scale},
                        {xyz, order, rec, total / 2, total, lo, scale}};
     if (total >= DT3_PARALLEL_MIN)
-        dt3_run_pair(make_keys, &half[0], &half[1]);
+        nof_run_pair(make_keys, &half[0], &half[1]);
     else {
         half[0].i1 = total;
         make_keys(&half[0]);

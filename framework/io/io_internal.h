@@ -64,10 +64,6 @@ static inline void io_wbuf_char(io_wbuf *w, char c) { *io_wbuf_room(w) = c, w->p
 /* ---- two threads for the large inputs (io_parallel.c) ---- */
 /* Below this many vertices a second thread costs more than it saves. */
 #define IO_PARALLEL_MIN 50000
-/* fn(a) on a second thread and fn(b) on this one, both done on return; both on this one
- * when the machine has one processor or no thread can be started.  Callers make the
- * result independent of which way it ran. */
-void io_run_pair(void *(*fn)(void *), void *a, void *b);
 
 /* ---- atomic output ---- */
 typedef struct io_out {

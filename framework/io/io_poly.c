@@ -9,6 +9,7 @@
 
 #include "mesh/mesh.h"
 #include "predicates/predicates.h"
+#include "util/parallel.h"
 
 int io_push_line(int **arr, int *cap, int at, int line)
 {
@@ -162,7 +163,7 @@ static int read_nodes_parallel(io_lines *L, nof_mesh *m, long base, long n, long
         {start, 1, before, base, nextra, L->lineno + 1, m, vline},
         {mid, 1 + before, n - 1 - before, base, nextra, L->lineno + 1 + (int)before, m, vline},
     };
-    io_run_pair(read_node_chunk, &c[0], &c[1]);
+    nof_run_pair(read_node_chunk, &c[0], &c[1]);
     if (c[0].p != mid || !c[1].p)
         return 0;
     m->np = (nof_idx)n;
@@ -535,7 +536,7 @@ int io_check_duplicates(const char *path, const nof_mesh *m, long base, const in
     if (m->np >= IO_PARALLEL_MIN) {
         dup_half half[2] = {{m, slot, cap - 1, 0, m->np / 2, 0},
                             {m, slot, cap - 1, m->np / 2, m->np, 0}};
-        io_run_pair(insert_half, &half[0], &half[1]);
+        nof_run_pair(insert_half, &half[0], &half[1]);
         if (!half[0].found && !half[1].found) {
             free(slot);
             return 0;
