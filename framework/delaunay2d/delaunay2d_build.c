@@ -17,6 +17,7 @@
 #include "predicates/predicates.h"
 #include "util/error.h"
 #include "util/parallel.h"
+#include "util/memory.h"
 
 #define HILBERT_BITS 28
 #define BRIO_MAX_ROUND 24
@@ -163,7 +164,7 @@ static int radix_sort(sort_item *a, size_t n)
     sort_item *b = nof_xrealloc_array(NULL, n, sizeof *b);
     if (!b)
         return NOF_ENOMEM;
-    dt2_advise_huge(b, n * sizeof *b);
+    nof_advise_huge(b, n * sizeof *b);
     pthread_barrier_t barrier;
     radix_job job = {a, b, n, 1, {{0}}, &barrier};
     radix_part part[2] = {{&job, 0}, {&job, 1}};
@@ -227,7 +228,7 @@ static int brio_order(const double *xy, nof_idx first, nof_idx n, nof_idx *order
     sort_item *items = nof_xrealloc_array(NULL, (size_t)n, sizeof *items);
     if (!items)
         return NOF_ENOMEM;
-    dt2_advise_huge(items, (size_t)n * sizeof *items);
+    nof_advise_huge(items, (size_t)n * sizeof *items);
     hilbert_table ht;
     hilbert_table_init(&ht);
     key_job half[2] = {{xy, {lo[0], lo[1]}, {scale[0], scale[1]}, &ht, items, first, 0, n / 2},
@@ -374,8 +375,8 @@ int dt2_insert_points(nof_dt2 *dt, const double *xy, nof_idx n, nof_idx *vertex_
         free(order);
         return dt2_fail(dt, NOF_ENOMEM, "insert_points: out of memory for %d points", (int)n);
     }
-    dt2_advise_huge(order, (size_t)n * sizeof *order);
-    dt2_advise_huge(inverse_vtri, (size_t)n * sizeof *order);
+    nof_advise_huge(order, (size_t)n * sizeof *order);
+    nof_advise_huge(inverse_vtri, (size_t)n * sizeof *order);
     rc = brio_order(xy, first, n, order);
     if (rc) {
         free(order);

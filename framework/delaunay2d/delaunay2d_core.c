@@ -10,12 +10,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
-#include <unistd.h>
 
 #include "delaunay2d/delaunay2d_impl.h"
 #include "predicates/predicates.h"
 #include "util/error.h"
+#include "util/memory.h"
 
 int dt2_fail(const nof_dt2 *dt, int code, const char *fmt, ...)
 {
@@ -57,26 +56,6 @@ void dt2_destroy(nof_dt2 *dt)
 
 const char *dt2_error(const nof_dt2 *dt) { return dt ? dt->msg : "no triangulation"; }
 
-void dt2_advise_huge(void *p, size_t bytes)
-{
-#ifdef MADV_HUGEPAGE
-    /* Below a few huge pages the advice buys nothing; above, a fault per 2 MiB instead of
-     * per 4 KiB (page faults were a quarter of the time of 10^6 points), and fewer TLB
-     * misses for the random accesses of the walk.  Advice only: failure is harmless. */
-    const size_t huge = (size_t)2 << 20;
-    if (!p || bytes < 4 * huge)
-        return;
-    size_t page = (size_t)sysconf(_SC_PAGESIZE);
-    uintptr_t lo = ((uintptr_t)p + page - 1) & ~(uintptr_t)(page - 1);
-    uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)(page - 1);
-    if (hi > lo)
-        (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
-#else
-    (void)p;
-    (void)bytes;
-#endif
-}
-
 /* Capacity growth: exact when asked for a large block, doubling for one-by-one growth. */
 static nof_idx grown_cap(nof_idx cap, nof_idx want)
 {
@@ -101,12 +80,12 @@ int dt2_reserve_vertices(nof_dt2 *dt, nof_idx nv)
     if (!xy)
         return dt2_fail(dt, NOF_ENOMEM, "out of memory for %d vertices", (int)cap);
     dt->xy = xy;
-    dt2_advise_huge(xy, 2 * (size_t)cap * sizeof *xy);
+    nof_advise_huge(xy, 2 * (size_t)cap * sizeof *xy);
     nof_idx *vt = nof_xrealloc_array(dt->vtri, (size_t)cap, sizeof *vt);
     if (!vt)
         return dt2_fail(dt, NOF_ENOMEM, "out of memory for %d vertices", (int)cap);
     dt->vtri = vt;
-    dt2_advise_huge(vt, (size_t)cap * sizeof *vt);
+    nof_advise_huge(vt, (size_t)cap * sizeof *vt);
     dt->vcap = cap;
     return 0;
 }
@@ -117,7 +96,7 @@ static int grow_array(void **p, size_t n, size_t size)
     if (!q)
         return NOF_ENOMEM;
     *p = q;
-    dt2_advise_huge(q, n * size);
+    nof_advise_huge(q, n * size);
     return 0;
 }
 

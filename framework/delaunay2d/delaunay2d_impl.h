@@ -79,9 +79,6 @@ static inline int dt2_tri_is_outside(const nof_dt2 *dt, nof_idx t)
 int dt2_fail(const nof_dt2 *dt, int code, const char *fmt, ...) NOF_PRINTF(3, 4);
 
 /* delaunay2d_core.c */
-/* Advises transparent huge pages for a large block about to be filled (no-op for small
- * blocks and where the system has no such advice). */
-void dt2_advise_huge(void *p, size_t bytes);
 /* Bulk work on large inputs (the bulk insertion's ordering and renumbering, the export)
  * runs in two halves at once.  Below this many items a thread costs more than it saves. */
 #define DT2_PARALLEL_MIN 50000

@@ -8,6 +8,7 @@
 #include "predicates/predicates.h"
 #include "util/error.h"
 #include "util/parallel.h"
+#include "util/memory.h"
 
 static int ensure_labels(nof_dt2 *dt)
 {
@@ -342,10 +343,10 @@ int dt2_export_mesh(const nof_dt2 *dt, nof_mesh *m, uint32_t flags)
         return dt2_fail(dt, NOF_ENOMEM, "export_mesh: out of memory for %d triangles", (int)ne);
     }
     /* fresh arrays filled once, front to back */
-    dt2_advise_huge(m->elem, 3 * sizeof *m->elem * (size_t)ne);
-    dt2_advise_huge(m->adj, 3 * sizeof *m->adj * (size_t)ne);
-    dt2_advise_huge(m->eregion, sizeof *m->eregion * (size_t)ne);
-    dt2_advise_huge(m->elock, sizeof *m->elock * (size_t)ne);
+    nof_advise_huge(m->elem, 3 * sizeof *m->elem * (size_t)ne);
+    nof_advise_huge(m->adj, 3 * sizeof *m->adj * (size_t)ne);
+    nof_advise_huge(m->eregion, sizeof *m->eregion * (size_t)ne);
+    nof_advise_huge(m->elock, sizeof *m->elock * (size_t)ne);
     /* halves split at a word of the kept set, so each knows its first element */
     nof_idx mid = (nof_idx)(64 * (nw / 2));
     export_job half[2] = {{dt, m, &ks, 0, mid}, {dt, m, &ks, mid, dt->nt}};

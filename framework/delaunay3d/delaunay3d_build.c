@@ -8,6 +8,7 @@
 #include "mesh/mesh.h"
 #include "predicates/predicates.h"
 #include "util/parallel.h"
+#include "util/memory.h"
 
 nof_dt3 *nof_dt3_create(void)
 {
@@ -397,10 +398,10 @@ int nof_dt3_to_mesh(nof_dt3 *dt, nof_mesh *m, int32_t region)
     }
     /* fresh arrays filled once, front to back: huge pages halve the cost of the faults */
     size_t ne_max = (size_t)dt->nfinite;
-    dt3_advise_huge(m->elem, 4 * ne_max * sizeof *m->elem);
-    dt3_advise_huge(m->adj, 4 * ne_max * sizeof *m->adj);
-    dt3_advise_huge(m->eregion, ne_max * sizeof *m->eregion);
-    dt3_advise_huge(m->elock, ne_max * sizeof *m->elock);
+    nof_advise_huge(m->elem, 4 * ne_max * sizeof *m->elem);
+    nof_advise_huge(m->adj, 4 * ne_max * sizeof *m->adj);
+    nof_advise_huge(m->eregion, ne_max * sizeof *m->eregion);
+    nof_advise_huge(m->elock, ne_max * sizeof *m->elock);
     /* two halves split at a bitmap word: pass 0 marks, pass 1 writes the elements */
     export_job half[2] = {{dt, m, live, before, 0, nw / 2, region, 0},
                           {dt, m, live, before, nw / 2, nw, region, 0}};

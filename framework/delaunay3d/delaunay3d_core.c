@@ -3,11 +3,10 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
-#include <unistd.h>
 
 #include "delaunay3d/delaunay3d_impl.h"
 #include "predicates/predicates.h"
+#include "util/memory.h"
 
 static int grow_array(void **p, size_t n, size_t size)
 {
@@ -20,23 +19,6 @@ static int grow_array(void **p, size_t n, size_t size)
 
 #define DT3_HUGE (8u << 20)
 
-void dt3_advise_huge(void *p, size_t bytes)
-{
-#ifdef MADV_HUGEPAGE
-    const size_t huge = (size_t)2 << 20;
-    if (!p || bytes < 4 * huge)
-        return;
-    size_t page = (size_t)sysconf(_SC_PAGESIZE);
-    uintptr_t lo = ((uintptr_t)p + page - 1) & ~(uintptr_t)(page - 1);
-    uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)(page - 1);
-    if (hi > lo)
-        (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE); /* advice only: failure is harmless */
-#else
-    (void)p;
-    (void)bytes;
-#endif
-}
-
 void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes)
 {
     if (new_bytes < DT3_HUGE)
@@ -44,7 +26,7 @@ void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes)
     void *q;
     if (posix_memalign(&q, 2u << 20, new_bytes))
         return NULL;
-    dt3_advise_huge(q, new_bytes);
+    nof_advise_huge(q, new_bytes);
     if (p)
         memcpy(q, p, old_bytes < new_bytes ? old_bytes : new_bytes);
     free(p);

@@ -130,9 +130,6 @@ void dt3_set_vtet(nof_dt3 *dt, nof_idx t);
  * page faults on the random accesses of the kernel). */
 void *dt3_big_realloc(void *p, size_t old_bytes, size_t new_bytes);
 void dt3_big_free(void *p);
-/* Advises transparent huge pages for a large block about to be filled (no-op for small
- * blocks). */
-void dt3_advise_huge(void *p, size_t bytes);
 /* Bulk work on large inputs (BRIO keys, export) runs in two halves at once; below this
  * many items a thread costs more than it saves. */
 #define DT3_PARALLEL_MIN 50000
