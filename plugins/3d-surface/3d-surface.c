@@ -103,7 +103,8 @@ typedef struct surf {
     nof_idx ne;
     incidence *inc;
     nof_idx ninc;
-    incidence *inc_by_edge; /* the incidences in edge order (s->inc is re-sorted by facet) */
+    struct wedge *wedges; /* acute wedges at strip facets, in edge order (acute_wedges) */
+    nof_idx nwedges;
     nof_idx *pts;
     nof_idx npts, pts_cap;
     double edge_cap; /* largest spacing of the edge being discretised (strip lines) */
@@ -763,6 +764,18 @@ static int push_point(surf *s, const double *x, nof_idx *id)
     return 0;
 }
 
+/* A new point at x appended to the edge being discretised (s->pts). */
+static int push_edge_point(surf *s, const double *x)
+{
+    nof_idx id;
+    int rc = push_point(s, x, &id);
+    if (!rc && nof_array_reserve((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
+        rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+    if (!rc)
+        s->pts[s->npts++] = id;
+    return rc;
+}
+
 /* Point at parameter t of edge e; equal end coordinates stay exact. */
 static void edge_point(const surf *s, const plc_edge *e, double t, double *x)
 {
@@ -789,13 +802,8 @@ static int bisect_edge(surf *s, const plc_edge *e, const nof_idx *list, nof_idx 
                           "that share no vertex touch)", (int)e->a, (int)e->b);
     double hl[2] = {h01[0], hm}, hr[2] = {hm, h01[1]};
     int rc = bisect_edge(s, e, list, nl, t0, tm, hl, depth + 1);
-    nof_idx id;
     if (!rc)
-        rc = push_point(s, xm, &id);
-    if (!rc && nof_array_reserve((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
-        rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
-    if (!rc)
-        s->pts[s->npts++] = id;
+        rc = push_edge_point(s, xm);
     if (!rc)
         rc = bisect_edge(s, e, list, nl, tm, t1, hr, depth + 1);
     return rc;
@@ -813,13 +821,9 @@ static int strip_cross_points(surf *s, plc_edge *e, const facet *F)
         double x[3];
         nof3d_strip_line_point(&F->shape, from0 ? q : F->strip_m - q, F->strip_m,
                                a[F->shape.axis], x);
-        nof_idx id;
-        int rc = push_point(s, x, &id);
-        if (!rc && nof_array_reserve((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
-            rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+        int rc = push_edge_point(s, x);
         if (rc)
             return rc;
-        s->pts[s->npts++] = id;
     }
     e->n = s->npts - e->off;
     return 0;
@@ -849,25 +853,20 @@ static int into_facet(const surf *s, const plc_edge *e, const incidence *in, dou
 }
 
 /* The cosine of the angle between the strip facet of incidence `fs` along edge e (e on one
- * of its lines) and the facet of incidence `g`; -2 when the pair does not apply.  A
- * positive value is an acute wedge, where the equatorial spheres of the two facets'
- * triangles at e reach across to the other facet. */
-static double wedge_cos(const surf *s, const plc_edge *e, const incidence *fs, const incidence *g,
-                        int g_strip)
+ * of its lines) and the facet of incidence `g` (a flat facet, or a strip with e on one of
+ * its lines too); -2 when the pair does not apply.  A positive value is an acute wedge,
+ * where the equatorial spheres of the two facets' triangles at e reach across to the
+ * other facet. */
+static double wedge_cos(const surf *s, const plc_edge *e, const incidence *fs, const incidence *g)
 {
     const facet *F = s->f + fs->facet, *G = s->f + g->facet;
     double uf[3], ug[3];
-    if (!F->strip || G->strip != g_strip || fs->facet == g->facet ||
+    if (!F->strip || fs->facet == g->facet ||
         !nof3d_strip_long_edge(&F->shape, X(s, e->a), X(s, e->b)) ||
-        (g_strip && !nof3d_strip_long_edge(&G->shape, X(s, e->a), X(s, e->b))) ||
+        (G->strip && !nof3d_strip_long_edge(&G->shape, X(s, e->a), X(s, e->b))) ||
         !into_facet(s, e, fs, uf) || !into_facet(s, e, g, ug))
         return -2;
     return dot3(uf, ug);
-}
-
-static double acute_cos(const surf *s, const plc_edge *e, const incidence *fs, const incidence *g)
-{
-    return wedge_cos(s, e, fs, g, 0);
 }
 
 /* The largest spacing along an edge on a strip line at an acute wedge of angle t with a
@@ -880,31 +879,51 @@ static double acute_spacing(double w, double cos_t)
     return 0.9 * 2 * w * sqrt(1 - cos_t);
 }
 
-/* An acute wedge between a strip facet and a flat facet at a PLC edge: the incidences. */
-typedef struct acute_rec {
-    nof_idx edge, strip_inc, flat_inc;
-} acute_rec;
+/* An acute wedge at PLC edge `edge` between a strip facet and another facet, a flat one or
+ * a strip (other_strip); the incidences are copies (s->inc is re-sorted by facet later). */
+typedef struct wedge {
+    nof_idx edge;
+    incidence strip, other;
+    int other_strip;
+    double cos_t;
+} wedge;
 
-/* The acute strip/flat wedges (s->inc in edge order); *out is allocated. */
-static int acute_wedges(const surf *s, acute_rec **out, nof_idx *nout)
+/* s->wedges: every acute wedge at a strip facet, both orders of a strip/strip pair, in
+ * edge order (s->inc must be in edge order and the strips detected). */
+static int acute_wedges(surf *s)
 {
-    nof_idx n = 0, cap = 0;
-    *out = NULL;
+    nof_idx cap = 0;
     for (nof_idx q = 0; q < s->ninc;) {
         nof_idx q1 = q;
         while (q1 < s->ninc && s->inc[q1].edge == s->inc[q].edge)
             q1++;
         for (nof_idx f = q; f < q1; f++)
-            for (nof_idx g = q; g < q1; g++)
-                if (acute_cos(s, s->e + s->inc[q].edge, s->inc + f, s->inc + g) > 0) {
-                    if (nof_array_reserve((void **)out, &cap, n + 1, sizeof **out))
-                        return NOF_ENOMEM;
-                    (*out)[n++] = (acute_rec){s->inc[q].edge, f, g};
-                }
+            for (nof_idx g = q; g < q1; g++) {
+                double c = wedge_cos(s, s->e + s->inc[q].edge, s->inc + f, s->inc + g);
+                if (!(c > 0))
+                    continue;
+                if (nof_array_reserve((void **)&s->wedges, &cap, s->nwedges + 1, sizeof *s->wedges))
+                    return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
+                s->wedges[s->nwedges++] = (wedge){s->inc[q].edge, s->inc[f], s->inc[g],
+                                                  s->f[s->inc[g].facet].strip, c};
+            }
         q = q1;
     }
-    *nout = n;
     return 0;
+}
+
+/* The first wedge at edge `edge` (s->wedges is in edge order). */
+static nof_idx first_wedge(const surf *s, nof_idx edge)
+{
+    nof_idx lo = 0, hi = s->nwedges;
+    while (lo < hi) {
+        nof_idx mid = lo + (hi - lo) / 2;
+        if (s->wedges[mid].edge < edge)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
 }
 
 /* A flat facet's edge E that starts at an end of an acute strip/flat edge e and runs
@@ -913,17 +932,17 @@ static int acute_wedges(const surf *s, acute_rec **out, nof_idx *nout)
  * facet's border is not insertable, and without it the corner triangle's equatorial sphere
  * reaches the strip's first line).  Returns the number of parameters along E (from E->a,
  * ascending, at most 2) written to t.  q0: E's first incidence (s->inc in edge order). */
-static int acute_row_params(const surf *s, const acute_rec *ac, nof_idx nac, nof_idx E,
-                            nof_idx q0, double *t)
+static int acute_row_params(const surf *s, nof_idx E, nof_idx q0, double *t)
 {
     const plc_edge *pe = s->e + E;
     int n = 0;
-    for (nof_idx i = 0; i < nac && n < 2; i++) {
-        const plc_edge *e = s->e + ac[i].edge;
+    for (nof_idx i = 0; i < s->nwedges && n < 2; i++) {
+        const wedge *wg = s->wedges + i;
+        const plc_edge *e = s->e + wg->edge;
         int shared = e->a == pe->a || e->b == pe->a ? 0 : e->a == pe->b || e->b == pe->b ? 1 : -1;
-        if (ac[i].edge == E || shared < 0)
+        if (wg->other_strip || wg->edge == E || shared < 0)
             continue;
-        const incidence *g = s->inc + ac[i].flat_inc;
+        const incidence *g = &wg->other;
         int on_flat = 0; /* is E an edge of the flat facet? */
         for (nof_idx r = q0; r < s->ninc && s->inc[r].edge == E; r++)
             on_flat |= s->inc[r].facet == g->facet;
@@ -931,7 +950,7 @@ static int acute_row_params(const surf *s, const acute_rec *ac, nof_idx nac, nof
         if (!on_flat || !into_facet(s, e, g, u))
             continue;
         const double *v = X(s, shared ? pe->b : pe->a), *o = X(s, shared ? pe->a : pe->b);
-        double w = s->f[s->inc[ac[i].strip_inc].facet].strip_w, d[3], r3[3];
+        double w = s->f[wg->strip.facet].strip_w, d[3], r3[3];
         sub3(o, v, d);
         double dd = dot3(d, d), off = 0;
         for (int k = 0; k < 3; k++)
@@ -958,7 +977,7 @@ static int acute_row_params(const surf *s, const acute_rec *ac, nof_idx nac, nof
     return n;
 }
 
-static int discretise_edges_with(surf *s, const acute_rec *ac, nof_idx nac)
+static int discretise_edges(surf *s)
 {
     for (nof_idx i = 0, q = 0; i < s->ne; i++) {
         plc_edge *e = s->e + i;
@@ -972,17 +991,12 @@ static int discretise_edges_with(surf *s, const acute_rec *ac, nof_idx nac)
                 continue;
             if (nof3d_strip_cross_edge(&F->shape, X(s, e->a), X(s, e->b)))
                 cross = F;
-            else if (nof3d_strip_long_edge(&F->shape, X(s, e->a), X(s, e->b))) {
+            else if (nof3d_strip_long_edge(&F->shape, X(s, e->a), X(s, e->b)))
                 s->edge_cap = fmin(s->edge_cap, F->strip_s);
-                for (nof_idx g = q0; g < s->ninc && s->inc[g].edge == i; g++) {
-                    double c = acute_cos(s, e, s->inc + q, s->inc + g);
-                    if (!(c > 0))
-                        c = wedge_cos(s, e, s->inc + q, s->inc + g, 1);
-                    if (c > 0)
-                        s->edge_cap = fmin(s->edge_cap, acute_spacing(F->strip_w, c));
-                }
-            }
         }
+        for (nof_idx k = first_wedge(s, i); k < s->nwedges && s->wedges[k].edge == i; k++)
+            s->edge_cap = fmin(s->edge_cap, acute_spacing(s->f[s->wedges[k].strip.facet].strip_w,
+                                                          s->wedges[k].cos_t));
         if (cross) {
             int rc = strip_cross_points(s, e, cross);
             if (rc)
@@ -996,7 +1010,7 @@ static int discretise_edges_with(surf *s, const acute_rec *ac, nof_idx nac)
             return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
         /* pieces between the row points forced on it (acute_row_params), each bisected */
         double t[4] = {0, 0, 0, 1};
-        int nt = 1 + acute_row_params(s, ac, nac, i, q0, t + 1);
+        int nt = 1 + acute_row_params(s, i, q0, t + 1);
         t[nt] = 1;
         e->off = s->npts;
         int rc = 0;
@@ -1011,13 +1025,8 @@ static int discretise_edges_with(surf *s, const acute_rec *ac, nof_idx nac)
             double h01[2] = {fmin(size_at(s, list, nl, x0), s->edge_cap),
                              fmin(size_at(s, list, nl, x1), s->edge_cap)};
             rc = bisect_edge(s, e, list, nl, t[k], t[k + 1], h01, 0);
-            nof_idx id;
-            if (!rc && k + 1 < nt && !(rc = push_point(s, x1, &id))) {
-                if (nof_array_reserve((void **)&s->pts, &s->pts_cap, s->npts + 1, sizeof *s->pts))
-                    rc = s->h->fail(s->st, NOF_ENOMEM, "out of memory");
-                else
-                    s->pts[s->npts++] = id;
-            }
+            if (!rc && k + 1 < nt)
+                rc = push_edge_point(s, x1);
         }
         e->n = s->npts - e->off;
         free(list);
@@ -1027,18 +1036,6 @@ static int discretise_edges_with(surf *s, const acute_rec *ac, nof_idx nac)
     return 0;
 }
 
-static int discretise_edges(surf *s)
-{
-    acute_rec *ac;
-    nof_idx nac = 0;
-    if (acute_wedges(s, &ac, &nac)) {
-        free(ac);
-        return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
-    }
-    int rc = discretise_edges_with(s, ac, nac);
-    free(ac);
-    return rc;
-}
 
 /* ---- one facet ---- */
 
@@ -1421,20 +1418,6 @@ static int facet_output(facet_work *w, nof_idx **out, nof_idx *nout, nof_idx *ca
 }
 
 
-/* The first incidence of edge `edge` in s->inc_by_edge. */
-static nof_idx inc_lower_bound(const surf *s, nof_idx edge)
-{
-    nof_idx lo = 0, hi = s->ninc;
-    while (lo < hi) {
-        nof_idx mid = lo + (hi - lo) / 2;
-        if (s->inc_by_edge[mid].edge < edge)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo;
-}
-
 /* A flat facet at an acute wedge with a strip facet: a row of points at the strip width
  * from the common edge, one beside each edge point, so that the triangles on both sides of
  * the edge have matching widths (each one's equatorial sphere then holds none of the other
@@ -1447,10 +1430,10 @@ static int facet_acute_rows(facet_work *w, const incidence *inc, nof_idx ninc)
         const plc_edge *e = s->e + inc[i].edge;
         double width = HUGE_VAL, ug[3];
         nof_idx added = 0;
-        for (nof_idx q = inc_lower_bound(s, inc[i].edge); q < s->ninc &&
-             s->inc_by_edge[q].edge == inc[i].edge; q++)
-            if (acute_cos(s, e, s->inc_by_edge + q, inc + i) > 0)
-                width = fmin(width, s->f[s->inc_by_edge[q].facet].strip_w);
+        for (nof_idx q = first_wedge(s, inc[i].edge); q < s->nwedges &&
+             s->wedges[q].edge == inc[i].edge; q++)
+            if (!s->wedges[q].other_strip && s->wedges[q].other.facet == inc[i].facet)
+                width = fmin(width, s->f[s->wedges[q].strip.facet].strip_w);
         if (width == HUGE_VAL || !into_facet(s, e, inc + i, ug))
             continue;
         for (nof_idx q = 0; q <= e->n + 1; q++) {
@@ -1499,7 +1482,7 @@ enum { STRIP_LFS_PERCENT = 65 };
  * distances from the edge.  So every facet of such a chain gets the chain's narrowest
  * width w0 as a mirrored spacing (lines at k w0 from both of its edges), and the spacing
  * along the lines is at most w0. */
-static void strips_match_acute(surf *s)
+static int strips_match_acute(surf *s)
 {
     nof_idx *up = malloc((size_t)(s->nf ? s->nf : 1) * sizeof *up);
     double *w0 = malloc((size_t)(s->nf ? s->nf : 1) * sizeof *w0);
@@ -1508,21 +1491,17 @@ static void strips_match_acute(surf *s)
         free(up);
         free(w0);
         free(in);
-        return; /* evenly spaced strips: only the matching is lost */
+        return s->h->fail(s->st, NOF_ENOMEM, "out of memory");
     }
     for (nof_idx fi = 0; fi < s->nf; fi++)
         up[fi] = fi;
-    for (nof_idx q = 0, i0 = 0; q < s->ninc; q++) {
-        if (q > 0 && s->inc[q].edge != s->inc[q - 1].edge)
-            i0 = q;
-        const plc_edge *e = s->e + s->inc[q].edge;
-        for (nof_idx g = i0; g < s->ninc && s->inc[g].edge == s->inc[q].edge; g++)
-            if (wedge_cos(s, e, s->inc + q, s->inc + g, 1) > 0) {
-                nof_idx a = uf_find(up, s->inc[q].facet), b = uf_find(up, s->inc[g].facet);
-                up[a > b ? a : b] = a < b ? a : b;
-                in[s->inc[q].facet] = in[s->inc[g].facet] = 1;
-            }
-    }
+    for (nof_idx q = 0; q < s->nwedges; q++)
+        if (s->wedges[q].other_strip) {
+            nof_idx f = s->wedges[q].strip.facet, g = s->wedges[q].other.facet;
+            nof_idx a = uf_find(up, f), b = uf_find(up, g);
+            up[a > b ? a : b] = a < b ? a : b;
+            in[f] = in[g] = 1;
+        }
     /* facets of one shape share their lines: one chain */
     for (nof_idx fi = 0; fi < s->nf; fi++)
         for (nof_idx gi = fi + 1; gi < s->nf && in[fi]; gi++)
@@ -1551,6 +1530,7 @@ static void strips_match_acute(surf *s)
     free(up);
     free(w0);
     free(in);
+    return 0;
 }
 
 static void strips_prepare(surf *s)
@@ -1603,7 +1583,6 @@ static void strips_prepare(surf *s)
             }
         }
     }
-    strips_match_acute(s);
 }
 
 static const double *sort_xyz;
@@ -1775,15 +1754,13 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     }
     if (!rc)
         strips_prepare(&s);
+    if (!rc && !(rc = acute_wedges(&s)))
+        rc = strips_match_acute(&s);
     if (!rc)
         rc = discretise_edges(&s);
     nof_idx nedgepts = s.npts;
-    if (!rc && !(s.inc_by_edge = malloc((size_t)(s.ninc ? s.ninc : 1) * sizeof *s.inc)))
-        rc = h->fail(st, NOF_ENOMEM, "out of memory");
-    if (!rc) {
-        memcpy(s.inc_by_edge, s.inc, (size_t)s.ninc * sizeof *s.inc);
+    if (!rc)
         qsort(s.inc, (size_t)s.ninc, sizeof *s.inc, cmp_inc_facet);
-    }
     for (nof_idx fi = 0, i0 = 0; fi < s.nf && !rc; fi++) {
         nof_idx i1 = i0;
         while (i1 < s.ninc && s.inc[i1].facet == fi)
@@ -1856,7 +1833,7 @@ static int surface_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     free(s.pr);
     free(s.e);
     free(s.inc);
-    free(s.inc_by_edge);
+    free(s.wedges);
     free(s.pts);
     free(s.mark);
     free(out);
