@@ -347,7 +347,9 @@ int io_read_facets(io_lines *L, nof_mesh *m, long base, nof_plc_facets *pf, io_g
         if ((rc = io_end_of_line(L, err)))
             break;
         int line = L->lineno;
-        if (npoly < 1 || nholes < 0) {
+        /* every polygon and hole takes a line of its own: far fewer than 2^24 in any file
+         * this reader can hold, and the capacities below stay int */
+        if (npoly < 1 || nholes < 0 || npoly > (1L << 24) || nholes > (1L << 24)) {
             rc = io_fail(L, err, NOF_EPARSE, "facet %ld: bad polygon or hole count", base + j);
             break;
         }

@@ -78,6 +78,11 @@ case_ "marker missing from sidecar" 2 "marker 1 is not in" run "$WORK/good.json"
 # the recovery must stop (in seconds, not at its Steiner budget) naming the facet
 case_ "3D sloped facet that is no strip" 1 "boundary recovery does not converge" \
     run "$TOP/pipelines/3d-isotropic.json" -i "$D/pyramid.poly" -q
+# a facet claiming 2^31 - 1 polygons (found by fuzzing: an int overflow before the fix)
+printf '8 3 0 0\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n5 0 0 1\n6 1 0 1\n7 1 1 1\n8 0 1 1\n6 1\n2147483647 0 1\n4 1 2 3 4\n' \
+    >"$WORK/bigfacet.poly"
+case_ "3D facet with an absurd polygon count" 2 "bigfacet.poly:11: facet 1: bad polygon or hole count" \
+    run "$TOP/pipelines/3d-isotropic.json" -i "$WORK/bigfacet.poly"
 
 # --- plugins ---
 pf() { printf '{"dimension": 2, "plugin_path": ["%s"], "stages": [{"plugin": "%s"}]}\n' "$FIX" "$1" >"$WORK/$1.json"; echo "$WORK/$1.json"; }
