@@ -68,8 +68,9 @@ static int separated_by_edge(const nof_predicates *p, const double *const t[3],
     for (int i = 0; i < 3; i++) {
         int k = (i + 1) % 3, out = 1;
         for (int j = 0; j < 3 && out; j++) {
-            double o = st * p->orient2d(t[i], t[k], u[j]);
-            out = o < 0 || (o == 0 && (iu[j] == it[i] || iu[j] == it[k]));
+            if (iu[j] == it[i] || iu[j] == it[k])
+                continue; /* the same point: exactly on the line (no exact fallback) */
+            out = st * p->orient2d(t[i], t[k], u[j]) < 0;
         }
         if (out)
             return 1;
