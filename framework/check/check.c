@@ -7,13 +7,20 @@
 
 #include "check/check_internal.h"
 #include "predicates/predicates.h"
+#include "util/parallel.h"
 
 const double *chk_point(const chk_ctx *c, nof_idx i) { return c->X + (size_t)c->dim * i; }
 
+void chk_flag_element(chk_ctx *c, int64_t e, uint32_t bit)
+{
+    if (c->flags)
+        __atomic_fetch_or(&c->flags[e], (int32_t)bit, __ATOMIC_RELAXED);
+}
+
 void chk_flag(chk_ctx *c, int64_t t, uint32_t bit)
 {
-    if (c->flags && t >= 0)
-        c->flags[chk_orig(c, t)] |= (int32_t)bit;
+    if (t >= 0)
+        chk_flag_element(c, chk_orig(c, t), bit);
 }
 
 /* The facet and incidence arrays are the check's largest (tens of bytes a triangle) and
@@ -383,96 +390,93 @@ static int build_facets(chk_ctx *c)
     if (nrec > INT32_MAX) /* face and simplex indices are 32-bit */
         return nof_error_set(c->err, NOF_EUNSUP, "check: more than %d element faces",
                              (int)INT32_MAX);
-    facet_rec *rec = chk_big_alloc((nrec + 1) * sizeof *rec);
     c->tface = chk_big_alloc((nrec + 1) * sizeof *c->tface);
-    if (!rec || !c->tface) {
-        chk_big_free(rec);
+    c->fc = chk_big_alloc((nrec + 1) * sizeof *c->fc);
+    if (!c->tface || !c->fc)
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
-    }
-    /* sorted by (key, tf) in linear time: a counting sort on the smallest vertex (facets
-     * placed in tf order, so each bucket is in tf order), then each bucket (the facets at
-     * one vertex, a handful unless the vertex is a fan's centre) by insertion or qsort */
-    int64_t *bucket = calloc((size_t)c->np + 2, sizeof *bucket);
-    if (!bucket) {
-        chk_big_free(rec);
-        return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
-    }
-    for (int64_t t = 0; t < c->nt; t++)
-        for (int f = 0; f < nv; f++) {
-            nof_idx lo = NOF_NONE;
-            for (int k = 0; k < nv; k++)
-                if (k != f && (lo == NOF_NONE || c->tv[t * nv + k] < lo))
-                    lo = c->tv[t * nv + k];
-            bucket[lo + 1]++;
+    /* The faces whose smallest vertex is p, gathered from p's incident simplices (in t
+     * order, so in (t, f) order), sorted by (key, tf) by insertion or qsort, are the
+     * facets with first vertex p, in the order of the facet table: its rows are written
+     * in sequence, and no record array for all faces is needed (the same order as one
+     * sort of all face records). */
+    facet_rec *rec = NULL;
+    size_t cap = 0;
+    int64_t nf = 0;
+    for (nof_idx p = 0; p < c->np; p++) {
+        size_t n = 0;
+        for (int64_t q = c->vstart[p]; q < c->vstart[p + 1]; q++) {
+            int64_t t = c->vinc[q];
+            if (q > c->vstart[p] && c->vinc[q - 1] == t)
+                continue; /* p twice in t (a degenerate simplex): its faces once */
+            for (int f = 0; f < nv; f++) {
+                facet_rec r;
+                int k2 = 0;
+                for (int k = 0; k < nv; k++)
+                    if (k != f)
+                        r.v[k2++] = c->tv[t * nv + k];
+                if (d == 2)
+                    r.v[2] = NOF_NONE;
+                sort_key(r.v, d);
+                if (r.v[0] != p)
+                    continue; /* p is not in this face, or not its smallest vertex */
+                if (n == cap) {
+                    size_t nc = cap ? 2 * cap : 64;
+                    facet_rec *g = realloc(rec, nc * sizeof *g);
+                    if (!g) {
+                        free(rec);
+                        return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
+                    }
+                    rec = g;
+                    cap = nc;
+                }
+                r.tf = (int32_t)(t * nv + f);
+                rec[n++] = r;
+            }
         }
-    for (nof_idx p = 0; p < c->np; p++)
-        bucket[p + 1] += bucket[p];
-    for (int64_t t = 0; t < c->nt; t++)
-        for (int f = 0; f < nv; f++) {
-            facet_rec r;
-            int q = 0;
-            for (int k = 0; k < nv; k++)
-                if (k != f)
-                    r.v[q++] = c->tv[t * nv + k];
-            if (d == 2)
-                r.v[2] = NOF_NONE;
-            sort_key(r.v, d);
-            r.tf = (int32_t)(t * nv + f);
-            rec[bucket[r.v[0]]++] = r;
-        }
-    for (size_t lo = 0, p = 0; p < (size_t)c->np; p++) { /* bucket[p]: end of bucket p */
-        size_t hi = (size_t)bucket[p];
-        if (hi - lo > 32)
-            qsort(rec + lo, hi - lo, sizeof *rec, cmp_rec);
-        for (size_t i = lo + 1; i < hi && hi - lo <= 32; i++) {
+        if (n > 32)
+            qsort(rec, n, sizeof *rec, cmp_rec);
+        for (size_t i = 1; i < n && n <= 32; i++) {
             facet_rec x = rec[i];
             size_t j = i;
-            for (; j > lo && rec_less(&x, &rec[j - 1]); j--)
+            for (; j > 0 && rec_less(&x, &rec[j - 1]); j--)
                 rec[j] = rec[j - 1];
             rec[j] = x;
         }
-        lo = hi;
-    }
-    free(bucket);
-    c->fc = chk_big_alloc((nrec + 1) * sizeof *c->fc);
-    if (!c->fc) {
-        chk_big_free(rec);
-        return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
-    }
-    int64_t nf = 0;
-    for (size_t i = 0; i < nrec;) {
-        size_t j = i + 1;
-        while (j < nrec && cmp_key(rec[j].v, rec[i].v) == 0)
-            j++;
-        chk_facet *f = &c->fc[nf];
-        memcpy(f->v, rec[i].v, sizeof f->v);
-        f->t[0] = (int32_t)(rec[i].tf / nv);
-        f->f[0] = (int8_t)(rec[i].tf % nv);
-        f->t[1] = -1;
-        f->f[1] = -1;
-        f->marker = NOF_NONE;
-        f->kind = 0;
-        if (j - i >= 2) {
-            f->t[1] = (int32_t)(rec[i + 1].tf / nv);
-            f->f[1] = (int8_t)(rec[i + 1].tf % nv);
+        for (size_t i = 0; i < n;) {
+            size_t j = i + 1;
+            while (j < n && cmp_key(rec[j].v, rec[i].v) == 0)
+                j++;
+            chk_facet *f = &c->fc[nf];
+            memcpy(f->v, rec[i].v, sizeof f->v);
+            f->t[0] = (int32_t)(rec[i].tf / nv);
+            f->f[0] = (int8_t)(rec[i].tf % nv);
+            f->t[1] = -1;
+            f->f[1] = -1;
+            f->marker = NOF_NONE;
+            f->kind = 0;
+            f->on_geometry = 0;
+            if (j - i >= 2) {
+                f->t[1] = (int32_t)(rec[i + 1].tf / nv);
+                f->f[1] = (int8_t)(rec[i + 1].tf % nv);
+            }
+            if (j - i > 2) {
+                f->kind |= CHK_FK_NONMANIFOLD;
+                c->r->nonmanifold_facets++;
+            }
+            for (size_t q = i; q < j; q++) {
+                c->tface[rec[q].tf] = (int32_t)nf;
+                if (j - i > 2)
+                    chk_flag(c, rec[q].tf / nv, NOF_CHECK_F_NONMANIFOLD);
+            }
+            if (j - i == 1)
+                f->kind |= CHK_FK_HULL;
+            else if (c->treg[f->t[0]] != c->treg[f->t[1]])
+                f->kind |= CHK_FK_INTERFACE;
+            nf++;
+            i = j;
         }
-        if (j - i > 2) {
-            f->kind |= CHK_FK_NONMANIFOLD;
-            c->r->nonmanifold_facets++;
-        }
-        for (size_t q = i; q < j; q++) {
-            c->tface[rec[q].tf] = (int32_t)nf;
-            if (j - i > 2)
-                chk_flag(c, rec[q].tf / nv, NOF_CHECK_F_NONMANIFOLD);
-        }
-        if (j - i == 1)
-            f->kind |= CHK_FK_HULL;
-        else if (c->treg[f->t[0]] != c->treg[f->t[1]])
-            f->kind |= CHK_FK_INTERFACE;
-        nf++;
-        i = j;
     }
-    chk_big_free(rec);
+    free(rec);
     c->nf = nf;
     /* explicit boundary entities of the mesh (those with a marker count as boundary) */
     const nof_mesh *m = c->m;
@@ -532,6 +536,11 @@ static int build_incidence(chk_ctx *c)
     for (nof_idx p = 0; p < c->np; p++)
         used += c->used[p];
     c->r->used_points = used;
+    return 0;
+}
+
+static int build_grid(chk_ctx *c)
+{
     if (chk_grid_build(&c->grid, c->dim, c->X, c->np, c->used))
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     return 0;
@@ -555,6 +564,108 @@ static int orient_simplices(chk_ctx *c)
 }
 
 /* ---- entry ---------------------------------------------------------------------------- */
+
+/* Steps that share no written state run two at a time (nof_run_pair): each half works on
+ * its own copy of the context, so the fields a step sets and the error it records are
+ * its own until the halves are joined; the arrays the copies point to are shared, and
+ * what two halves write there is disjoint (report fields, facet bytes) or atomic (the
+ * element flags).  Below CHK_PARALLEL_MIN simplices the halves run one after the other:
+ * the thread and the fresh malloc arena it allocates from cost more than they save
+ * (thin-oxide's 2e4 triangles: 4 ms more wall time). */
+#define CHK_PARALLEL_MIN 50000
+typedef int (*chk_step)(chk_ctx *);
+typedef struct chk_half {
+    chk_ctx c;
+    nof_error err;
+    int rc;
+    chk_step step[4]; /* run in order, up to the first error; NULL ends the list */
+} chk_half;
+
+static void *run_half(void *arg)
+{
+    chk_half *h = arg;
+    for (int k = 0; k < 4 && h->step[k] && !h->rc; k++)
+        h->rc = h->step[k](&h->c);
+    return NULL;
+}
+
+static void run_halves(const chk_ctx *c, chk_half *a, chk_half *b)
+{
+    if (c->nt >= CHK_PARALLEL_MIN) {
+        nof_run_pair(run_half, a, b);
+    } else {
+        run_half(a);
+        run_half(b);
+    }
+}
+
+static void half_init(chk_half *h, const chk_ctx *c)
+{
+    h->c = *c;
+    nof_error_clear(&h->err);
+    h->c.err = &h->err;
+    h->rc = 0;
+}
+
+/* The error of the first failing half (a before b), as if they had run in that order. */
+static int join_error(chk_ctx *c, const chk_half *a, const chk_half *b)
+{
+    const chk_half *h = a->rc ? a : (b->rc ? b : NULL);
+    if (!h)
+        return 0;
+    return nof_error_set(c->err, h->rc, "%s", h->err.msg);
+}
+
+/* facets (from the incidences) on one half; point grid and orientations on the other */
+static int build_pair(chk_ctx *c)
+{
+    chk_half a, b;
+    half_init(&a, c);
+    half_init(&b, c);
+    a.step[0] = build_facets;
+    a.step[1] = NULL;
+    b.step[0] = build_grid;
+    b.step[1] = orient_simplices;
+    b.step[2] = NULL;
+    run_halves(c, &a, &b);
+    /* the fields each set (also after an error: ctx_free releases them) */
+    c->fc = a.c.fc;
+    c->nf = a.c.nf;
+    c->tface = a.c.tface;
+    c->grid = b.c.grid;
+    c->tsign = b.c.tsign;
+    return join_error(c, &a, &b);
+}
+
+/* validity, conformity and the Box check on one half, Delaunay and quality on the other
+ * (roughly equal times); the region table both the Box check and the quality fill is
+ * built first */
+static int checks_pair(chk_ctx *c)
+{
+    uint32_t want = c->r->checks;
+    if ((want & (NOF_CHECK_BOX | NOF_CHECK_QUALITY))) {
+        int rc = chk_regions(c);
+        if (rc)
+            return rc;
+    }
+    chk_half a, b;
+    half_init(&a, c);
+    half_init(&b, c);
+    int na = 0, nb = 0;
+    if (want & NOF_CHECK_VALIDITY)
+        a.step[na++] = chk_validity;
+    if (want & NOF_CHECK_CONFORMITY)
+        a.step[na++] = chk_conformity;
+    if (want & NOF_CHECK_BOX)
+        a.step[na++] = chk_box;
+    if (want & NOF_CHECK_DELAUNAY)
+        b.step[nb++] = chk_delaunay;
+    if (want & NOF_CHECK_QUALITY)
+        b.step[nb++] = chk_quality;
+    a.step[na] = b.step[nb] = NULL;
+    run_halves(c, &a, &b);
+    return join_error(c, &a, &b);
+}
 
 static void report_init(nof_check_report *r)
 {
@@ -647,19 +758,8 @@ int nof_check_mesh(const nof_mesh *m, const nof_check_options *o, nof_check_repo
     if (o->want_flags)
         r->flags = c.flags;
 
-    if ((rc = build_simplices(&c)) || (rc = build_facets(&c)) || (rc = build_incidence(&c)))
-        goto done;
-    if ((rc = orient_simplices(&c)))
-        goto done;
-    if ((r->checks & NOF_CHECK_VALIDITY) && (rc = chk_validity(&c)))
-        goto done;
-    if ((r->checks & NOF_CHECK_CONFORMITY) && (rc = chk_conformity(&c)))
-        goto done;
-    if ((r->checks & NOF_CHECK_DELAUNAY) && (rc = chk_delaunay(&c)))
-        goto done;
-    if ((r->checks & NOF_CHECK_BOX) && (rc = chk_box(&c)))
-        goto done;
-    if ((r->checks & NOF_CHECK_QUALITY) && (rc = chk_quality(&c)))
+    if ((rc = build_simplices(&c)) || (rc = build_incidence(&c)) || (rc = build_pair(&c)) ||
+        (rc = checks_pair(&c)))
         goto done;
     /* a check that did not run leaves the verdict open but does not fail it */
     {

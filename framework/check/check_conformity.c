@@ -93,7 +93,7 @@ static void mark_geometry(chk_ctx *c, nof_idx a, nof_idx b, nof_idx d)
         }
     int64_t f = chk_find_facet(c, key);
     if (f >= 0)
-        c->fc[f].kind |= CHK_FK_GEOMETRY;
+        c->fc[f].on_geometry = 1;
 }
 
 /* 2D: walk the mesh edges from a to b through points on the segment. */
@@ -323,7 +323,7 @@ static int facet_recovered(chk_ctx *c, const tri_geom *tg, int64_t n, int64_t *s
                     inside = on_triangle(&tg[byx[q2].k], ctr);
                 if (!inside)
                     continue;
-                c->fc[fi].kind |= CHK_FK_GEOMETRY;
+                c->fc[fi].on_geometry = 1;
                 covered += tri_area(A, B, C);
             }
         }
@@ -379,7 +379,7 @@ static int check_regions(chk_ctx *c, const nof_mesh *seeds, int barrier_geometry
         const chk_facet *f = &c->fc[i];
         if (f->t[1] < 0 || (f->kind & CHK_FK_NONMANIFOLD))
             continue;
-        if (barrier_geometry ? (f->kind & CHK_FK_GEOMETRY) : (f->kind & CHK_FK_BOUNDARY))
+        if (barrier_geometry ? f->on_geometry : (f->kind & CHK_FK_BOUNDARY))
             continue;
         int64_t a = uf_root(uf, f->t[0]), b = uf_root(uf, f->t[1]);
         if (a != b)
@@ -597,8 +597,7 @@ int chk_conformity(chk_ctx *c)
         if (rc)
             return rc;
         for (int64_t i = 0; i < c->nf; i++) {
-            uint8_t k = c->fc[i].kind;
-            if ((k & (CHK_FK_HULL | CHK_FK_INTERFACE)) && !(k & CHK_FK_GEOMETRY))
+            if ((c->fc[i].kind & (CHK_FK_HULL | CHK_FK_INTERFACE)) && !c->fc[i].on_geometry)
                 r->hull_off_geometry++;
         }
     }

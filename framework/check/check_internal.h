@@ -66,13 +66,14 @@ typedef struct chk_facet { /* 28 bytes */
     int32_t marker;   /* marker of the explicit boundary entity, NOF_NONE otherwise */
     int8_t f[2];      /* local face index in each element */
     uint8_t kind;     /* CHK_FK_* bits */
+    uint8_t on_geometry; /* lies on a geometry segment / facet (set by the conformity;
+                          * a byte of its own: the other checks read kind meanwhile) */
 } chk_facet;
 
 #define CHK_FK_HULL 0x1u
 #define CHK_FK_INTERFACE 0x2u
 #define CHK_FK_EXPLICIT 0x4u
 #define CHK_FK_NONMANIFOLD 0x8u
-#define CHK_FK_GEOMETRY 0x10u  /* lies on a geometry segment / facet */
 #define CHK_FK_BOUNDARY (CHK_FK_HULL | CHK_FK_INTERFACE | CHK_FK_EXPLICIT)
 
 typedef struct chk_ctx {
@@ -111,6 +112,8 @@ static inline int64_t chk_orig(const chk_ctx *c, int64_t t) { return c->torig ? 
 /* Index of the facet with the sorted vertices key, or -1. */
 int64_t chk_find_facet(const chk_ctx *c, const nof_idx *key);
 void chk_flag(chk_ctx *c, int64_t t, uint32_t bit);
+/* flags[e] |= bit for the flag index e (atomic: two checks may flag one element at once) */
+void chk_flag_element(chk_ctx *c, int64_t e, uint32_t bit);
 /* Keeps the max_off deepest offenders in *list (sorted by depth, descending). */
 int chk_offender(chk_ctx *c, nof_check_offender **list, int32_t *n,
                  const nof_check_offender *o);

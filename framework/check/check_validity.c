@@ -839,7 +839,7 @@ int chk_validity(chk_ctx *c)
             nof_idx n = c->m->cell_off[k + 1] - c->m->cell_off[k];
             int64_t want = c->dim == 2 ? n - 2 : 3;
             if (pieces[k] != want || (c->dim == 3 && n != 6))
-                c->flags[(int64_t)c->m->ne + k] |= (int32_t)NOF_CHECK_F_DEGENERATE;
+                chk_flag_element(c, (int64_t)c->m->ne + k, NOF_CHECK_F_DEGENERATE);
         }
         free(pieces);
     }

@@ -1,7 +1,9 @@
 /* Unit tests of `noffset check` (framework/check): hand-made meshes with known verdicts,
  * randomized jittered grids (Delaunay by construction) and their flipped variants, 3D
  * meshes from the Delaunay kernel, split cells, the exact accumulator, JSON. */
+#define _GNU_SOURCE /* sched_setaffinity */
 #include <math.h>
+#include <sched.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -559,6 +561,70 @@ static void test_random_grids(void **state)
     nof_mesh_free(m);
 }
 
+/* The check's steps run on two threads for large meshes (CHK_PARALLEL_MIN simplices):
+ * restricted to one processor it runs them one after the other, and the report (JSON,
+ * offenders) and the element flags must be the same, violations included. */
+static char *report_text(const nof_check_report *r)
+{
+    cJSON *j = nof_check_report_json(r);
+    assert_non_null(j);
+    char *s = cJSON_PrintUnformatted(j);
+    assert_non_null(s);
+    cJSON_Delete(j);
+    return s;
+}
+
+static void test_two_threads_same_report(void **state)
+{
+    (void)state;
+    nof_mesh *m = jittered_grid(170, 5, 2); /* 57800 triangles, two regions */
+    /* plant violations: a flipped diagonal (Delaunay, Box) and an inverted triangle */
+    nof_idx t = 2 * (170 * 60 + 20);
+    nof_idx *A = m->elem + 3 * t, *B = m->elem + 3 * (t + 1);
+    if (A[2] == B[2]) {
+        nof_idx a = A[0], b = A[1], d = A[2], cc = B[1];
+        nof_idx n1[3] = {a, b, cc}, n2[3] = {a, cc, d};
+        memcpy(A, n1, sizeof n1);
+        memcpy(B, n2, sizeof n2);
+    } else {
+        nof_idx a = A[0], b = A[1], cc = A[2], d = B[2];
+        nof_idx n1[3] = {a, b, d}, n2[3] = {b, cc, d};
+        memcpy(A, n1, sizeof n1);
+        memcpy(B, n2, sizeof n2);
+    }
+    nof_idx *I = m->elem + 3 * (2 * (170 * 120 + 90));
+    nof_idx s = I[1];
+    I[1] = I[2];
+    I[2] = s;
+    cpu_set_t all, one;
+    assert_int_equal(sched_getaffinity(0, sizeof all, &all), 0);
+    CPU_ZERO(&one);
+    for (int k = 0; k < CPU_SETSIZE; k++)
+        if (CPU_ISSET(k, &all)) {
+            CPU_SET(k, &one);
+            break;
+        }
+    nof_check_report r1, r2;
+    assert_int_equal(sched_setaffinity(0, sizeof one, &one), 0);
+    run(m, NULL, &r1);
+    assert_int_equal(sched_setaffinity(0, sizeof all, &all), 0);
+    run(m, NULL, &r2);
+    assert_int_equal(r1.valid, 0);
+    assert_int_equal(r1.inverted, 1);
+    assert_true(r1.delaunay_elements >= 2);
+    assert_true(r1.n_delaunay_off > 0);
+    assert_int_equal(r1.bmcdt, 0);
+    char *s1 = report_text(&r1), *s2 = report_text(&r2);
+    assert_string_equal(s1, s2);
+    assert_int_equal(r1.nflags, r2.nflags);
+    assert_memory_equal(r1.flags, r2.flags, (size_t)r1.nflags * sizeof *r1.flags);
+    free(s1);
+    free(s2);
+    nof_check_report_free(&r1);
+    nof_check_report_free(&r2);
+    nof_mesh_free(m);
+}
+
 /* near-cocircular points (a rounded circle) fanned from one vertex: slivers with almost
  * every other point within rounding of their circumcircle.  The grid query must find every
  * pair that the brute force over all (element, point) pairs finds. */
@@ -1008,6 +1074,7 @@ int main(void)
         cmocka_unit_test(test_explicit_entity_not_in_mesh),
         cmocka_unit_test(test_polygon_cells_split),
         cmocka_unit_test(test_random_grids),
+        cmocka_unit_test(test_two_threads_same_report),
         cmocka_unit_test(test_near_cocircular_against_brute_force),
         cmocka_unit_test(test_kuhn_cube_passes),
         cmocka_unit_test(test_3d_conformity_to_geometry),
