@@ -392,18 +392,95 @@ static int place_on_edge(bmcdt_engine *e, nof_idx a, nof_idx b, const double *x0
     return note_split(e, info.vertex, tag, kinked);
 }
 
-/* The point of a-b to split at: the projection of `toward` (NULL: midpoint), the midpoint
- * when that is within the margin of an end, on a power-of-two shell next to a small
- * angle.  The parameter t of a + t (b - a) stays in [margin, 1 - margin]: one doubling or
- * halving brings a power of two into that range since margin <= 1/3. */
+/* The leg at layer point v towards the layer `layer`: the edge from v to a vertex of that
+ * layer most nearly normal to the unit front direction u, if it is at least 30 degrees off
+ * the front.  1 when found (*leg = that vertex minus v). */
+static int leg_towards(const bmcdt_engine *e, nof_idx v, int32_t layer, const double u[2],
+                       double leg[2])
+{
+    const nof_dt2_api *k = e->k;
+    const nof_idx t0 = k->vertex_triangle(e->dt, v);
+    if (t0 < 0)
+        return 0;
+    const double *pv = xy_of(e, v);
+    double best = 0.5; /* sine of the angle to the front */
+    int found = 0;
+    nof_idx t = t0, guard = 0;
+    do {
+        const int i = index_in(e, t, v);
+        if (i < 0 || ++guard > 1000)
+            return 0;
+        const nof_idx w = k->tri_vertex(e->dt, t, (i + 1) % 3);
+        if (w >= 0 && bmcdt_engine_vertex_layer(e, w) == layer) {
+            const double *pw = xy_of(e, w), d[2] = {pw[0] - pv[0], pw[1] - pv[1]};
+            const double len = hypot(d[0], d[1]), sine = len > 0 ? fabs(u[0] * d[1] - u[1] * d[0]) / len : 0;
+            if (sine > best) {
+                best = sine;
+                leg[0] = d[0];
+                leg[1] = d[1];
+                found = 1;
+            }
+        }
+        t = star_next(e, t, i);
+    } while (t != t0);
+    return found;
+}
+
+/* Where on front edge a-b the leg to its intruder q (a point of the neighbouring layer, at
+ * parameter t0 of its projection) lands when it leans like the legs at a and b towards q's
+ * layer, interpolated: layer quadrilaterals stay parallelograms whose Delaunay diagonal
+ * splits the obtuse corners, while the perpendicular projection leaves an angle of 90
+ * degrees plus the bend between the two fronts (obtuse about every second time).  t0 when
+ * neither end has such a leg. */
+static double leaning_split(const bmcdt_engine *e, nof_idx a, nof_idx b, nof_idx q, double t0)
+{
+    const int32_t lq = bmcdt_engine_vertex_layer(e, q);
+    if (lq == NOF_LAYER_NONE || lq == bmcdt_engine_vertex_layer(e, a) ||
+        lq == bmcdt_engine_vertex_layer(e, b))
+        return t0;
+    const double *pa = xy_of(e, a), *pb = xy_of(e, b), *pq = xy_of(e, q);
+    const double len = hypot(pb[0] - pa[0], pb[1] - pa[1]);
+    const double u[2] = {(pb[0] - pa[0]) / len, (pb[1] - pa[1]) / len}, n[2] = {-u[1], u[0]};
+    const double hq = (pq[0] - pa[0]) * n[0] + (pq[1] - pa[1]) * n[1];
+    double tan_sum = 0, weight = 0, leg[2];
+    const nof_idx end[2] = {a, b};
+    for (int s = 0; s < 2; s++) {
+        if (!leg_towards(e, end[s], lq, u, leg))
+            continue;
+        const double across = leg[0] * n[0] + leg[1] * n[1];
+        if (across * hq <= 0) /* a leg to the other side */
+            continue;
+        const double w = s == 0 ? 1 - t0 : t0;
+        tan_sum += w * (leg[0] * u[0] + leg[1] * u[1]) / across;
+        weight += w;
+    }
+    if (!(weight > 0))
+        return t0;
+    const double lean = tan_sum / weight;
+    if (!(fabs(lean) < 1)) /* steeper than 45 degrees: no leg of a layer */
+        return t0;
+    return t0 - hq * lean / len;
+}
+
+/* The point of a-b to split at: the projection of `toward` (NULL: midpoint), or for a front
+ * edge intruded by the layer point `lean_from` the point where the leg from it leans like
+ * its neighbours (leaning_split); the midpoint when that is within the margin of an end, on
+ * a power-of-two shell next to a small angle.  The parameter t of a + t (b - a) stays in
+ * [margin, 1 - margin]: one doubling or halving brings a power of two into that range since
+ * margin <= 1/3. */
 static void split_point(const bmcdt_engine *e, nof_idx a, nof_idx b, const double *toward,
-                        double x[2])
+                        nof_idx lean_from, double x[2])
 {
     const double *pa = xy_of(e, a), *pb = xy_of(e, b);
     const double dx = pb[0] - pa[0], dy = pb[1] - pa[1], len2 = dx * dx + dy * dy;
     double t = 0.5;
     if (toward) {
         t = ((toward[0] - pa[0]) * dx + (toward[1] - pa[1]) * dy) / len2;
+        if (lean_from != NOF_NONE) {
+            const double tl = leaning_split(e, a, b, lean_from, t);
+            if (tl >= e->margin && tl <= 1 - e->margin)
+                t = tl;
+        }
         if (!(t >= e->margin && t <= 1 - e->margin))
             t = 0.5;
     }
@@ -421,7 +498,10 @@ static void split_point(const bmcdt_engine *e, nof_idx a, nof_idx b, const doubl
     x[1] = pa[1] + t * dy;
 }
 
-static int split_locked(bmcdt_engine *e, nof_idx a, nof_idx b, const double *toward, int *split)
+/* Splits locked edge a-b (split_point: towards `toward`, leaning from the intruding vertex
+ * lean_from of a front edge, NOF_NONE for none); *split = 1 when it was split. */
+static int split_locked(bmcdt_engine *e, nof_idx a, nof_idx b, const double *toward,
+                        nof_idx lean_from, int *split)
 {
     *split = 0;
     nof_idx h = e->k->find_edge(e->dt, a, b);
@@ -432,10 +512,12 @@ static int split_locked(bmcdt_engine *e, nof_idx a, nof_idx b, const double *tow
                           "point budget of %d exhausted while restoring the BMCD (%d points "
                           "added); raise max_points", (int)e->max_points, (int)e->counts.points);
     double x[2];
-    split_point(e, a, b, toward, x);
+    int32_t tag = NOF_NONE;
+    e->k->edge_locked(e->dt, h, &tag, NULL);
+    split_point(e, a, b, toward, tag_is_geometry(e, tag) ? NOF_NONE : lean_from, x);
     int rc = place_on_edge(e, a, b, x, split);
     if (rc == 0 && !*split && toward) { /* the projection failed: the midpoint */
-        split_point(e, a, b, NULL, x);
+        split_point(e, a, b, NULL, NOF_NONE, x);
         rc = place_on_edge(e, a, b, x, split);
     }
     return rc;
@@ -483,7 +565,7 @@ static int drain_queue(bmcdt_engine *e)
         double toward[2];
         if (q != NOF_NONE)
             memcpy(toward, xy_of(e, q), sizeof toward);
-        int split = 0, rc = split_locked(e, a, b, q != NOF_NONE ? toward : NULL, &split);
+        int split = 0, rc = split_locked(e, a, b, q != NOF_NONE ? toward : NULL, q, &split);
         if (rc)
             return rc;
         if (!split) {
@@ -552,7 +634,7 @@ int bmcdt_engine_restore_all(bmcdt_engine *e)
 int bmcdt_engine_split_edge(bmcdt_engine *e, nof_idx a, nof_idx b, const double *toward,
                             int *split)
 {
-    int rc = split_locked(e, a, b, toward, split);
+    int rc = split_locked(e, a, b, toward, NOF_NONE, split);
     return rc ? rc : drain_queue(e);
 }
 

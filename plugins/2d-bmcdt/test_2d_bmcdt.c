@@ -170,6 +170,105 @@ static void test_random_fronts(void **state)
     }
 }
 
+/* Layers as 2D-Noffset grows them with leg_tilt: straight fronts turned off the axes, each
+ * bent against the previous one by a quarter of its thickness (radians; the last one
+ * straight), legs leaning by
+ * half the layer's aspect angle, so that every layer quadrilateral is split by its Delaunay
+ * diagonal into two acute triangles.  An opposing front just above the last layer forces
+ * splits that travel down the stack (Fig. 3.10).  Perpendicular projections would leave 90
+ * degrees plus the bend at every split column; splits that lean like the neighbouring
+ * legs keep the stack free of obtuse triangles. */
+static void test_split_columns_lean_like_the_legs(void **state)
+{
+    (void)state;
+    const int nx = 7, K = 9;
+    const double W = 1.0, h0 = 1e-3, f = 1.5, w = W / nx, turn = 0.3;
+    const double u[2] = {cos(turn), sin(turn)}, n[2] = {-sin(turn), cos(turn)};
+    nof_mesh *m = nof_mesh_new(2);
+    nof_mesh_add_region(m, 1, "silicon", "Silicon");
+    nof_mesh_add_boundary_info(m, 1, "interface", NOF_BK_INTERFACE);
+    nof_mesh_add_boundary_info(m, 2, "sides", NOF_BK_ARTIFICIAL);
+    nof_mesh_add_boundary_info(m, 3, "top", NOF_BK_CONTACT);
+    const int cols = nx + 1;
+    double y = 0, h = h0, lean = 0, bent = 0;
+    for (int k = 0; k <= K; k++) {
+        for (int i = 0; i <= nx; i++) {
+            const double s = W * i / nx - W / 2 + lean, a = y + bent * (W * i / nx - W / 2);
+            const double x[2] = {s * u[0] + a * n[0], s * u[1] + a * n[1]};
+            nof_mesh_add_point(m, x, k, k ? (k - 1) * cols + i : NOF_NONE,
+                               k ? NOF_PF_FRONT : NOF_PF_INPUT | NOF_PF_BOUNDARY, NULL);
+        }
+        y += h;
+        lean += h * tan(0.5 * atan(h / w));
+        bent = k + 1 == K ? 0 : (k % 2 ? 0.25 : -0.25) * h; /* the last front straight */
+        h *= f;
+    }
+    const double ylast = y - h / f, H = y + 0.5;
+    const nof_idx top0 = m->np;
+    for (int i = 0; i <= nx; i++) {
+        const double s = W * i / nx - W / 2 + lean;
+        const double x[2] = {s * u[0] + H * n[0], s * u[1] + H * n[1]};
+        nof_mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, NOF_PF_INPUT | NOF_PF_BOUNDARY, NULL);
+    }
+    for (int i = 0; i < nx; i++) {
+        nof_idx v[2] = {i, i + 1}, t[2] = {top0 + i + 1, top0 + i};
+        nof_mesh_add_boundary(m, v, 1, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
+        nof_mesh_add_boundary(m, t, 3, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
+    }
+    for (int k = 0; k <= K; k++) {
+        nof_idx r[2] = {k * cols + nx, k < K ? (k + 1) * cols + nx : top0 + nx};
+        nof_idx l[2] = {k < K ? (k + 1) * cols : top0, k * cols};
+        nof_mesh_add_boundary(m, r, 2, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
+        nof_mesh_add_boundary(m, l, 2, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
+    }
+    for (int k = 1; k <= K; k++)
+        for (int i = 0; i < nx; i++) {
+            nof_idx v[2] = {k * cols + i, k * cols + i + 1};
+            nof_mesh_add_boundary(m, v, NOF_NONE, 1, 1, NOF_BF_FRONT | NOF_BF_LOCKED, NULL);
+        }
+    /* the opposing front, 1/20 of the last layer above it, columns shifted by a third */
+    const double yo = ylast + 0.05 * h / f;
+    const nof_idx base = m->np;
+    for (int i = 0; i + 1 < nx; i++) {
+        const double s = W * (i + 1.0 / 3) / nx - W / 2 + lean;
+        const double x[2] = {s * u[0] + yo * n[0], s * u[1] + yo * n[1]};
+        nof_mesh_add_point(m, x, 1, NOF_NONE, NOF_PF_FRONT, NULL);
+    }
+    for (int i = 0; i + 2 < nx; i++) {
+        nof_idx v[2] = {base + i + 1, base + i};
+        nof_mesh_add_boundary(m, v, NOF_NONE, 1, 1, NOF_BF_FRONT | NOF_BF_LOCKED, NULL);
+    }
+    const double seed[2] = {(H - 0.1) * n[0], (H - 0.1) * n[1]};
+    nof_mesh_add_seed(m, seed, 1);
+    int rc;
+    const double added = figure(m, "points_added", &rc);
+    assert_int_equal(rc, 0);
+    assert_true(added >= 2 * K); /* the splits went down the stack */
+    assert_true(support_is_bmcdt(m, NULL, NULL, NULL));
+    /* obtuse triangles among the stack's points below its last layer (where two splits by
+     * the opposing front's points can fan to one point of the layer below) */
+    const nof_predicates *pr = nof_host_get()->pred;
+    int64_t stack = 0, obtuse = 0;
+    for (nof_idx t = 0; t < m->ne; t++) {
+        const nof_idx *v = m->elem + 3 * t;
+        int in_stack = 1, below_last = 0;
+        for (int i = 0; i < 3; i++) {
+            const double *x = m->xyz + 2 * v[i];
+            in_stack &= m->layer[v[i]] != NOF_LAYER_NONE && x[0] * n[0] + x[1] * n[1] < ylast + 1e-9;
+            below_last |= m->layer[v[i]] < K - 1;
+        }
+        if (!in_stack || !below_last)
+            continue;
+        stack++;
+        for (int i = 0; i < 3; i++)
+            obtuse += pr->in_diametral(2, m->xyz + 2 * v[(i + 1) % 3], m->xyz + 2 * v[(i + 2) % 3],
+                                       m->xyz + 2 * v[i]) > 0;
+    }
+    assert_true(stack >= 2 * nx * (K - 1));
+    assert_int_equal(obtuse, 0);
+    nof_mesh_free(m);
+}
+
 static void test_budget_fails_cleanly(void **state)
 {
     (void)state;
@@ -191,6 +290,7 @@ int main(void)
         cmocka_unit_test(test_point_propagation_counted),
         cmocka_unit_test(test_small_angle_terminates),
         cmocka_unit_test(test_random_fronts),
+        cmocka_unit_test(test_split_columns_lean_like_the_legs),
         cmocka_unit_test(test_budget_fails_cleanly),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

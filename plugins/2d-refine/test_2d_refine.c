@@ -131,20 +131,21 @@ static nof_mesh *fanned_box(int nx, int K, double h, double c)
     return m;
 }
 
-/* Fanned anisotropic layers (aspect 10): held to the global maxangle their trapezoids keep
- * angles above 100 degrees; with layer_maxangle Silicon=100 none is left above it and the
+/* Strongly fanned anisotropic layers (aspect 10, the outer legs leaning up to 63 degrees;
+ * a mild fan is already fixed by 2d-bmcdt's leaning split columns): held to the global
+ * maxangle their trapezoids keep angles above 105 degrees; with layer_maxangle Silicon=100 none is left above it and the
  * mesh stays a BMCDT.  The report has the first layer's aspect ratio and the front edges
  * kept. */
 static void test_layer_maxangle(void **state)
 {
     (void)state;
     const char *sizing = "{\"global\": {\"maxangle\": 150}}";
-    nof_mesh *m = fanned_box(8, 4, 0.0125, 0.01);
+    nof_mesh *m = fanned_box(8, 4, 0.0125, 0.05);
     assert_int_equal(refine(m, "{\"material_maxangle\": \"Silicon=100\"}", sizing, NULL, NULL), 0);
     assert_true(largest_layer_angle(m) > 105);
     nof_mesh_free(m);
 
-    m = fanned_box(8, 4, 0.0125, 0.01);
+    m = fanned_box(8, 4, 0.0125, 0.05);
     double left = -1, aspect = 0, kept = 0;
     assert_int_equal(refine(m, "{\"material_maxangle\": \"Silicon=100\", "
                                "\"layer_maxangle\": \"Silicon=100\"}",
