@@ -720,7 +720,10 @@ static double hglob(deltri *d, int32_t marker, int32_t left, int32_t right)
  * points can never be made coplanar: sloped, but neither axis-aligned nor an exact strip):
  * the stage stops with the facet that needs most of them instead of running into the
  * Steiner budget. */
-enum { DIVERGE_PASSES = 12, DIVERGE_STEINER = 20000 };
+/* 8 passes: the repairs of a diverging recovery double about every pass (a z-rotated cube
+ * corner: 228, 294, 473, ... 484128), so 12 passes of growth after one slower pass ran into
+ * maxsteiner after 51 s; no case of the randomized suite (500) grows 8 passes in a row */
+enum { DIVERGE_PASSES = 8, DIVERGE_STEINER = 20000 };
 
 static int diverged(deltri *d, int64_t repairs, int pass)
 {
