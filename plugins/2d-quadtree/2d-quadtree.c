@@ -56,6 +56,7 @@ typedef struct side_rec {
     nof_idx lo, hi;
     int32_t lab[2]; /* left and right of lo->hi */
     int8_t pri[2];
+    uint8_t guard; /* a front edge or a layer cell's edge: keep its diametral circle free */
 } side_rec;
 
 typedef struct quadtree {
@@ -142,12 +143,12 @@ static int cmp_side(const void *x, const void *y)
 }
 
 static void put_edge(side_rec *r, nof_idx a, nof_idx b, int32_t left, int8_t lpri, int32_t right,
-                     int8_t rpri)
+                     int8_t rpri, int guard)
 {
     if (a < b) {
-        *r = (side_rec){a, b, {left, right}, {lpri, rpri}};
+        *r = (side_rec){a, b, {left, right}, {lpri, rpri}, (uint8_t)guard};
     } else {
-        *r = (side_rec){b, a, {right, left}, {rpri, lpri}};
+        *r = (side_rec){b, a, {right, left}, {rpri, lpri}, (uint8_t)guard};
     }
 }
 
@@ -166,25 +167,27 @@ static int collect_edges(quadtree *q)
         nof_idx a = m->bverts[2 * j], b = m->bverts[2 * j + 1];
         if (a != b)
             put_edge(&r[c++], a, b, side_label(q, m->bregion[2 * j]), PRI_ENTITY,
-                     side_label(q, m->bregion[2 * j + 1]), PRI_ENTITY);
+                     side_label(q, m->bregion[2 * j + 1]), PRI_ENTITY,
+                     (m->bflags[j] & NOF_BF_FRONT) != 0);
     }
     for (nof_idx t = 0; t < m->ne; t++) {
         int32_t out = side_label(q, m->eregion[t]);
         for (int i = 0; i < 3; i++)
             put_edge(&r[c++], m->elem[3 * t + i], m->elem[3 * t + (i + 1) % 3], LAB_NOT,
-                     PRI_LAYER, out, PRI_CELL_OUTSIDE);
+                     PRI_LAYER, out, PRI_CELL_OUTSIDE, 1);
     }
     for (nof_idx k = 0; k < m->ncell; k++) {
         int32_t out = side_label(q, m->cell_region[k]);
         nof_idx o = m->cell_off[k], nv = m->cell_off[k + 1] - o;
         for (nof_idx i = 0; i < nv; i++)
             put_edge(&r[c++], m->cell_verts[o + i], m->cell_verts[o + (i + 1) % nv], LAB_NOT,
-                     PRI_LAYER, out, PRI_CELL_OUTSIDE);
+                     PRI_LAYER, out, PRI_CELL_OUTSIDE, 1);
     }
     qsort(r, c, sizeof *r, cmp_side);
     size_t u = 0;
     for (size_t i = 0; i < c; i++) {
         if (u && r[i].lo == r[u - 1].lo && r[i].hi == r[u - 1].hi) {
+            r[u - 1].guard |= r[i].guard;
             for (int s = 0; s < 2; s++)
                 if (r[i].pri[s] > r[u - 1].pri[s]) {
                     r[u - 1].pri[s] = r[i].pri[s];
@@ -278,6 +281,7 @@ static int void_segments(quadtree *q, qt2_segment **out, size_t *n, double *box)
         memcpy(g->a, xy + 2 * e->lo, sizeof g->a);
         memcpy(g->b, xy + 2 * e->hi, sizeof g->b);
         g->len = hypot(g->b[0] - g->a[0], g->b[1] - g->a[1]);
+        g->guard = e->guard;
         for (int d = 0; d < 2; d++) {
             box[d] = fmin(box[d], fmin(g->a[d], g->b[d]));
             box[2 + d] = fmax(box[2 + d], fmax(g->a[d], g->b[d]));

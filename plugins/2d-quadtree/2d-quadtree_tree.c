@@ -231,7 +231,26 @@ static double reach(const build *B, const qt2_segment *e, double s)
         double g = (s - B->p->size_factor * e->len) / B->p->gradient;
         r = fmax(r, g);
     }
+    if (e->guard)
+        r = fmax(r, 0.5 * e->len); /* its diametral circle */
     return r * (1 + 1e-9) + 1e-12 * s;
+}
+
+/* 1 when a point of the leaf's 3 x 3 grid (its corners, side midpoints and centre: the
+ * corners of its children after balancing) lies in or on the diametral circle of ab,
+ * where 2d-bmcdt would split ab: a guarded (front) edge, whose split disturbs its layers. */
+static int near_diametral(const nof_predicates *pred, const double *box, const double *a,
+                          const double *b)
+{
+    const double x[3] = {box[0], 0.5 * (box[0] + box[2]), box[2]};
+    const double y[3] = {box[1], 0.5 * (box[1] + box[3]), box[3]};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            const double p[2] = {x[i], y[j]};
+            if (pred->in_diametral(2, a, b, p) >= 0)
+                return 1;
+        }
+    return 0;
 }
 
 static int too_big(double s, double cap) { return 2 * s * s > cap * cap; }
@@ -285,7 +304,8 @@ static int descend(build *B, int l, uint32_t ix, uint32_t iy, size_t off, size_t
         const double grown[4] = {box[0] - m, box[1] - m, box[2] + m, box[3] + m};
         for (size_t k = 0; k < n; k++) {
             const qt2_segment *e = &B->seg[B->list[off + k]];
-            if (qt2_box_touches_segment(p->pred, grown, e->a, e->b))
+            if (qt2_box_touches_segment(p->pred, grown, e->a, e->b) ||
+                (e->guard && near_diametral(p->pred, box, e->a, e->b)))
                 return 0;
         }
         double cap = B->classify(B->ctx, centre);

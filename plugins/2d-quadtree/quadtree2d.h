@@ -10,7 +10,8 @@
  * matter: a square of size s is split while s > size_factor * len + gradient * dist for a
  * segment of length len at distance dist, or while s * sqrt(2) > cap.  A leaf is kept
  * when its square, grown by margin * s on every side, touches no segment (exact
- * predicates) and `classify` says its centre lies in a wanted area (the cap there > 0).
+ * predicates), no point of its 3 x 3 grid lies in or on the diametral circle of a guarded
+ * segment, and `classify` says its centre lies in a wanted area (the cap there > 0).
  * Balancing then splits kept leaves until kept leaves sharing a side differ by at most a
  * factor 2 in size (corner neighbours cannot reach a leaf's circumcircle).
  *
@@ -28,6 +29,7 @@
 typedef struct qt2_segment {
     double a[2], b[2];
     double len; /* local edge length the leaves near it follow */
+    int guard;  /* 1: no leaf corner (nor child corner) in or on its diametral circle */
 } qt2_segment;
 
 /* The cap (longest leaf diagonal allowed, > 0) when xy lies in a wanted area, else 0. */

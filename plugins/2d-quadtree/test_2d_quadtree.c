@@ -213,8 +213,9 @@ static double classify_everywhere(void *ctx, const double *xy)
     return w->cap;
 }
 
-/* Built leaves keep the margin from every segment (exact), follow the size field and the
- * cap, and stay balanced and non-obtuse. */
+/* Built leaves keep the margin from every segment (exact) and the diametral circles of
+ * guarded ones free, follow the size field and the cap, and stay balanced and
+ * non-obtuse. */
 static void test_build_keeps_margin_size_and_cap(void **state)
 {
     (void)state;
@@ -226,7 +227,7 @@ static void test_build_keeps_margin_size_and_cap(void **state)
         for (int s = 0; s < ns; s++) {
             double x = support_rand(&seed), y = support_rand(&seed), a = 6.283 * support_rand(&seed);
             double L = 0.01 + 0.05 * support_rand(&seed);
-            seg[s] = (qt2_segment){{x, y}, {x + L * cos(a), y + L * sin(a)}, L};
+            seg[s] = (qt2_segment){{x, y}, {x + L * cos(a), y + L * sin(a)}, L, (s + c) % 2};
         }
         const qt2_params p = {.size_factor = 0.5 + support_rand(&seed),
                               .gradient = 0.2 + 0.6 * support_rand(&seed),
@@ -251,6 +252,10 @@ static void test_build_keeps_margin_size_and_cap(void **state)
             const double ctr[2] = {0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])};
             for (int k = 0; k < ns; k++) {
                 assert_false(qt2_box_touches_segment(pred(), grown, seg[k].a, seg[k].b));
+                for (int g = 0; g < 9 && seg[k].guard; g++) {
+                    const double q[2] = {b[0] + 0.5 * (g % 3) * s, b[1] + 0.5 * (g / 3) * s};
+                    assert_true(pred()->in_diametral(2, seg[k].a, seg[k].b, q) < 0);
+                }
                 /* the leaf is no larger than the size field at its far corner allows */
                 double dc = fmin(hypot(ctr[0] - seg[k].a[0], ctr[1] - seg[k].a[1]),
                                  hypot(ctr[0] - seg[k].b[0], ctr[1] - seg[k].b[1]));
