@@ -178,20 +178,16 @@ int noffset2d_boxes_insert(noffset2d_boxes *t, const double box[4], int32_t item
     return 0;
 }
 
-static int overlaps(const double *b, const double *q)
-{
-    return b[0] <= q[2] && b[1] <= q[3] && b[2] >= q[0] && b[3] >= q[1];
-}
-
-int noffset2d_boxes_query(const noffset2d_boxes *t, const double box[4],
-                          int (*visit)(void *ctx, int32_t item), void *ctx)
+int noffset2d_boxes_query_boxed(const noffset2d_boxes *t, const double box[4],
+                                int (*visit)(void *ctx, int32_t item, const double *box),
+                                void *ctx)
 {
     int32_t stack[3 * MAX_DEPTH + 8];
     int sp = 0;
     stack[sp++] = 0;
     while (sp > 0) {
         const box_node *n = &t->node[stack[--sp]];
-        if (!overlaps(n->u, box))
+        if (!noffset2d_box_meets(n->u, box))
             continue;
         if (n->child[0] >= 0) {
             for (int q = 3; q >= 0; q--) /* pushed in reverse: quadrant 0 first */
@@ -199,11 +195,30 @@ int noffset2d_boxes_query(const noffset2d_boxes *t, const double box[4],
             continue;
         }
         for (int32_t e = n->first; e >= 0; e = t->ent[e].next)
-            if (overlaps(t->ent[e].box, box)) {
-                int r = visit(ctx, t->ent[e].item);
+            if (noffset2d_box_meets(t->ent[e].box, box)) {
+                int r = visit(ctx, t->ent[e].item, t->ent[e].box);
                 if (r)
                     return r;
             }
     }
     return 0;
+}
+
+typedef struct plain_visit {
+    int (*visit)(void *ctx, int32_t item);
+    void *ctx;
+} plain_visit;
+
+static int visit_plain(void *vctx, int32_t item, const double *box)
+{
+    (void)box;
+    const plain_visit *p = vctx;
+    return p->visit(p->ctx, item);
+}
+
+int noffset2d_boxes_query(const noffset2d_boxes *t, const double box[4],
+                          int (*visit)(void *ctx, int32_t item), void *ctx)
+{
+    plain_visit p = {visit, ctx};
+    return noffset2d_boxes_query_boxed(t, box, visit_plain, &p);
 }

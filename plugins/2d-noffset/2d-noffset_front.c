@@ -331,43 +331,100 @@ static void box_of(const double *const *x, int n, double grow, double box[4])
     box[3] += grow;
 }
 
-/* 1: conflict (exact), 2: near-miss, 0: free, <0: error */
-static int candidate_conflicts(nf *g, const nf_cand *c)
+static int gather_near(void *vctx, int32_t item, const double *box)
 {
-    conflict_ctx q = {g, c, NULL, NULL, NULL, 0};
-    for (int k = 0; k < c->ntri; k++) {
-        q.tri = &c->tri[3 * k];
-        const double *x[3] = {pos(g, q.tri[0]), pos(g, q.tri[1]), pos(g, q.tri[2])};
-        double box[4];
+    nf *g = vctx;
+    if (RESERVE(g->near, g->nearcap, g->nnear + 1))
+        return NOF_ENOMEM;
+    g->near[g->nnear].item = item;
+    memcpy(g->near[g->nnear].box, box, sizeof g->near[g->nnear].box);
+    g->nnear++;
+    return 0;
+}
+
+/* visit(q, item) for the gathered items whose box meets box; the first nonzero result */
+static int visit_gathered(const nf *g, const double box[4], int (*visit)(void *, int32_t),
+                          conflict_ctx *q)
+{
+    for (int32_t i = 0; i < g->nnear; i++)
+        if (noffset2d_box_meets(g->near[i].box, box)) {
+            int r = visit(q, g->near[i].item);
+            if (r)
+                return r;
+        }
+    return 0;
+}
+
+/* Test k of a candidate: its triangles (k < ntri), then with a proximity its points and
+ * its top edges, grown by delta.  1: box (and for the near-miss tests the point x0 or
+ * the edge x0-x1) set; 2: no test (a point of the mesh already); 0: past the last. */
+static int test_box(const nf *g, const nf_cand *c, int k, double delta, double box[4],
+                    const double **x0, const double **x1)
+{
+    if (k < c->ntri) {
+        const nof_idx *t = &c->tri[3 * k];
+        const double *x[3] = {pos(g, t[0]), pos(g, t[1]), pos(g, t[2])};
         box_of(x, 3, 0, box);
-        int r = noffset2d_boxes_query(g->boxes, box, visit_exact, &q);
-        if (r)
-            return r < 0 ? r : 1;
+        return 1;
     }
     if (!(g->opt->proximity > 0))
         return 0;
-    q.delta = g->opt->proximity * c->h;
-    for (int k = 0; k < c->np; k++) {
+    k -= c->ntri;
+    if (k < c->np) {
         if (!IS_TMP(c->poly[k]))
-            continue;
+            return 2; /* a point of the mesh already: not tested */
         const double *x[1] = {pos(g, c->poly[k])};
-        double box[4];
-        box_of(x, 1, q.delta, box);
-        q.x = x[0];
-        q.y = NULL;
-        int r = noffset2d_boxes_query(g->boxes, box, visit_near, &q);
-        if (r)
-            return r < 0 ? r : 2;
+        box_of(x, 1, delta, box);
+        *x0 = x[0];
+        *x1 = NULL;
+        return 1;
     }
-    for (int k = 0; k + 1 < c->ntop; k++) {
-        const double *x[2] = {pos(g, c->top[k]), pos(g, c->top[k + 1])};
-        double box[4];
-        box_of(x, 2, q.delta, box);
-        q.x = x[0];
-        q.y = x[1];
-        int r = noffset2d_boxes_query(g->boxes, box, visit_near, &q);
-        if (r)
-            return r < 0 ? r : 2;
+    k -= c->np;
+    if (k + 1 >= c->ntop)
+        return 0;
+    const double *x[2] = {pos(g, c->top[k]), pos(g, c->top[k + 1])};
+    box_of(x, 2, delta, box);
+    *x0 = x[0];
+    *x1 = x[1];
+    return 1;
+}
+
+/* 1: conflict (exact), 2: near-miss, 0: free, <0: error.  The stored items are gathered
+ * by one query over the union of the test boxes, then each test visits those meeting its
+ * own box: the same items as a query per test (a box meeting a test box meets the
+ * union), and the verdict does not depend on the order of the visits. */
+static int candidate_conflicts(nf *g, const nf_cand *c)
+{
+    conflict_ctx q = {g, c, NULL, NULL, NULL, 0};
+    double delta = g->opt->proximity > 0 ? g->opt->proximity * c->h : 0;
+    double u[4] = {HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, box[4];
+    const double *x0 = NULL, *x1 = NULL;
+    int kind;
+    for (int k = 0; (kind = test_box(g, c, k, delta, box, &x0, &x1)) != 0; k++)
+        if (kind == 1) {
+            u[0] = fmin(u[0], box[0]);
+            u[1] = fmin(u[1], box[1]);
+            u[2] = fmax(u[2], box[2]);
+            u[3] = fmax(u[3], box[3]);
+        }
+    g->nnear = 0;
+    int r = noffset2d_boxes_query_boxed(g->boxes, u, gather_near, g);
+    if (r)
+        return r;
+    for (int k = 0; k < c->ntri; k++) {
+        q.tri = &c->tri[3 * k];
+        test_box(g, c, k, delta, box, &x0, &x1);
+        if (visit_gathered(g, box, visit_exact, &q))
+            return 1;
+    }
+    q.delta = delta;
+    for (int k = c->ntri; (kind = test_box(g, c, k, delta, box, &x0, &x1)) != 0; k++) {
+        if (kind != 1)
+            continue;
+        q.x = x0;
+        q.y = x1;
+        if (visit_gathered(g, box, visit_near, &q))
+            return 2;
     }
     return 0;
 }
@@ -1332,6 +1389,7 @@ static void nf_free(nf *g)
     free(g->pent);
     free(g->act);
     free(g->eh);
+    free(g->near);
 }
 
 static int grow_all(nf *g)

@@ -23,6 +23,17 @@ int noffset2d_boxes_insert(noffset2d_boxes *t, const double box[4], int32_t item
  * deterministic order; stops at the first nonzero return of visit and returns it. */
 int noffset2d_boxes_query(const noffset2d_boxes *t, const double box[4],
                           int (*visit)(void *ctx, int32_t item), void *ctx);
+/* The same, with the stored box of each item passed along (so that a caller can gather
+ * once for several query boxes and select with noffset2d_box_meets). */
+int noffset2d_boxes_query_boxed(const noffset2d_boxes *t, const double box[4],
+                                int (*visit)(void *ctx, int32_t item, const double *box),
+                                void *ctx);
+
+/* 1 when the closed boxes b and q meet: the test of the queries. */
+static inline int noffset2d_box_meets(const double *b, const double *q)
+{
+    return b[0] <= q[2] && b[1] <= q[3] && b[2] >= q[0] && b[3] >= q[1];
+}
 
 /* Number of stored items. */
 int32_t noffset2d_boxes_size(const noffset2d_boxes *t);

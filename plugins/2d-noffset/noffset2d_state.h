@@ -33,6 +33,11 @@ typedef struct nf_item {
     int32_t stamp;       /* IT_SEG: layer in which a chain end slid along it */
 } nf_item;
 
+typedef struct nf_near {
+    int32_t item;
+    double box[4]; /* its stored box */
+} nf_near;
+
 typedef struct nf_cell {
     int32_t off, nv, region, layer, subdiv;
     int quad; /* (P, Q, Q', P'): lateral edges v0-v3 and v1-v2, subdividable */
@@ -95,6 +100,8 @@ typedef struct nf {
     int32_t *ia, *ib, *pent, *act;
     double *eh;
     int32_t scap;
+    nf_near *near;        /* the stored items near the candidate under test */
+    int32_t nnear, nearcap;
     /* the region being grown */
     int32_t region;
     double maxedge;

@@ -109,6 +109,15 @@ static int collect(void *ctx, int32_t item)
     return 0;
 }
 
+static const double (*stored_box)[4]; /* the boxes of test_boxes_match_brute_force */
+
+/* the boxed query: every item comes with the box it was stored with */
+static int collect_boxed(void *ctx, int32_t item, const double *box)
+{
+    assert_memory_equal(box, stored_box[item], 4 * sizeof *box);
+    return collect(ctx, item);
+}
+
 static int cmp_i32(const void *a, const void *b)
 {
     int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
@@ -142,14 +151,18 @@ static void test_boxes_match_brute_force(void **state)
         assert_int_equal(noffset2d_boxes_insert(t, box[i], i), 0);
     }
     assert_int_equal(noffset2d_boxes_size(t), N);
-    static hits a, b;
+    stored_box = (const double (*)[4])box;
+    static hits a, b, c;
     for (int q = 0; q < 400; q++) {
         double x = rand() / (double)RAND_MAX * 1.2 - 0.1, y = rand() / (double)RAND_MAX;
         double qb[4] = {x, y, x + 0.05 * (q % 5), y + 0.05 * (q % 3)};
         if (q % 40 == 0) /* a query box touching a stored one exactly */
             memcpy(qb, box[q], sizeof qb);
-        a.n = b.n = 0;
+        a.n = b.n = c.n = 0;
         assert_int_equal(noffset2d_boxes_query(t, qb, collect, &a), 0);
+        assert_int_equal(noffset2d_boxes_query_boxed(t, qb, collect_boxed, &c), 0);
+        assert_int_equal(a.n, c.n); /* the same items in the same order */
+        assert_memory_equal(a.v, c.v, (size_t)a.n * sizeof *a.v);
         for (int i = 0; i < N; i++)
             if (box[i][0] <= qb[2] && box[i][1] <= qb[3] && box[i][2] >= qb[0] &&
                 box[i][3] >= qb[1])
