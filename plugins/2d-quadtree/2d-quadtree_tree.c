@@ -210,6 +210,14 @@ static double box_segment_dist(const double *box, const double *a, const double 
     return sqrt(d);
 }
 
+/* A cheap lower bound of the distance between the box and the segment: from its
+ * midpoint, less half its length. */
+static double dist_lower_bound(const double *box, const qt2_segment *e)
+{
+    const double mid[2] = {0.5 * (e->a[0] + e->b[0]), 0.5 * (e->a[1] + e->b[1])};
+    return sqrt(point_box_dist2(mid, box)) - 0.5 * e->len * (1 + 1e-12);
+}
+
 /* ---- building ---- */
 
 typedef struct build {
@@ -295,7 +303,10 @@ static int descend(build *B, int l, uint32_t ix, uint32_t iy, size_t off, size_t
     int split = too_big(s, p->cap);
     for (size_t k = 0; k < n && !split; k++) {
         const qt2_segment *e = &B->seg[B->list[off + k]];
-        split = p->size_factor * e->len + p->gradient * box_segment_dist(box, e->a, e->b) < s;
+        const double fl = p->size_factor * e->len;
+        if (fl + p->gradient * dist_lower_bound(box, e) >= s)
+            continue;
+        split = fl + p->gradient * box_segment_dist(box, e->a, e->b) < s;
     }
     if (!split || l >= t->max_level) {
         if (split)
@@ -329,7 +340,8 @@ static int descend(build *B, int l, uint32_t ix, uint32_t iy, size_t off, size_t
         for (size_t k = 0; k < n; k++) {
             const uint32_t id = B->list[off + k];
             const qt2_segment *e = &B->seg[id];
-            if (box_segment_dist(cbox, e->a, e->b) <= reach(B, e, 0.5 * s))
+            /* a lower bound suffices: an edge handed down needlessly costs time only */
+            if (dist_lower_bound(cbox, e) <= reach(B, e, 0.5 * s))
                 B->list[coff + cn++] = id;
         }
         B->nlist += cn;
