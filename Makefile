@@ -108,7 +108,7 @@ DEMO_GEOMETRY ?= pipelines/geometry/trench-igbt.poly
 demo: all
 	@mkdir -p $(BUILD)/demo
 	$(NOFFSET_BIN) run $(DEMO_PIPELINE) -i $(DEMO_GEOMETRY) -o $(BUILD)/demo/trench-igbt.msh --report $(BUILD)/demo/report.json
-	$(NOFFSET_BIN) check $(BUILD)/demo/trench-igbt.msh
+	$(NOFFSET_BIN) check $(BUILD)/demo/trench-igbt.msh --geometry $(DEMO_GEOMETRY)
 
 # ---- docs/plugins.md is generated from the plugins' own declarations ----
 docs: all
