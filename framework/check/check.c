@@ -390,93 +390,97 @@ static int build_facets(chk_ctx *c)
     if (nrec > INT32_MAX) /* face and simplex indices are 32-bit */
         return nof_error_set(c->err, NOF_EUNSUP, "check: more than %d element faces",
                              (int)INT32_MAX);
+    facet_rec *rec = chk_big_alloc((nrec + 1) * sizeof *rec);
     c->tface = chk_big_alloc((nrec + 1) * sizeof *c->tface);
-    c->fc = chk_big_alloc((nrec + 1) * sizeof *c->fc);
-    if (!c->tface || !c->fc)
+    if (!rec || !c->tface) {
+        chk_big_free(rec);
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
-    /* The faces whose smallest vertex is p, gathered from p's incident simplices (in t
-     * order, so in (t, f) order), sorted by (key, tf) by insertion or qsort, are the
-     * facets with first vertex p, in the order of the facet table: its rows are written
-     * in sequence, and no record array for all faces is needed (the same order as one
-     * sort of all face records). */
-    facet_rec *rec = NULL;
-    size_t cap = 0;
-    int64_t nf = 0;
-    for (nof_idx p = 0; p < c->np; p++) {
-        size_t n = 0;
-        for (int64_t q = c->vstart[p]; q < c->vstart[p + 1]; q++) {
-            int64_t t = c->vinc[q];
-            if (q > c->vstart[p] && c->vinc[q - 1] == t)
-                continue; /* p twice in t (a degenerate simplex): its faces once */
-            for (int f = 0; f < nv; f++) {
-                facet_rec r;
-                int k2 = 0;
-                for (int k = 0; k < nv; k++)
-                    if (k != f)
-                        r.v[k2++] = c->tv[t * nv + k];
-                if (d == 2)
-                    r.v[2] = NOF_NONE;
-                sort_key(r.v, d);
-                if (r.v[0] != p)
-                    continue; /* p is not in this face, or not its smallest vertex */
-                if (n == cap) {
-                    size_t nc = cap ? 2 * cap : 64;
-                    facet_rec *g = realloc(rec, nc * sizeof *g);
-                    if (!g) {
-                        free(rec);
-                        return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
-                    }
-                    rec = g;
-                    cap = nc;
-                }
-                r.tf = (int32_t)(t * nv + f);
-                rec[n++] = r;
-            }
+    }
+    /* sorted by (key, tf) in linear time: a counting sort on the smallest vertex (facets
+     * placed in tf order, so each bucket is in tf order), then each bucket (the facets at
+     * one vertex, a handful unless the vertex is a fan's centre) by insertion or qsort */
+    int64_t *bucket = calloc((size_t)c->np + 2, sizeof *bucket);
+    if (!bucket) {
+        chk_big_free(rec);
+        return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
+    }
+    for (int64_t t = 0; t < c->nt; t++)
+        for (int f = 0; f < nv; f++) {
+            nof_idx lo = NOF_NONE;
+            for (int k = 0; k < nv; k++)
+                if (k != f && (lo == NOF_NONE || c->tv[t * nv + k] < lo))
+                    lo = c->tv[t * nv + k];
+            bucket[lo + 1]++;
         }
-        if (n > 32)
-            qsort(rec, n, sizeof *rec, cmp_rec);
-        for (size_t i = 1; i < n && n <= 32; i++) {
+    for (nof_idx p = 0; p < c->np; p++)
+        bucket[p + 1] += bucket[p];
+    for (int64_t t = 0; t < c->nt; t++)
+        for (int f = 0; f < nv; f++) {
+            facet_rec r;
+            int q = 0;
+            for (int k = 0; k < nv; k++)
+                if (k != f)
+                    r.v[q++] = c->tv[t * nv + k];
+            if (d == 2)
+                r.v[2] = NOF_NONE;
+            sort_key(r.v, d);
+            r.tf = (int32_t)(t * nv + f);
+            rec[bucket[r.v[0]]++] = r;
+        }
+    for (size_t lo = 0, p = 0; p < (size_t)c->np; p++) { /* bucket[p]: end of bucket p */
+        size_t hi = (size_t)bucket[p];
+        if (hi - lo > 32)
+            qsort(rec + lo, hi - lo, sizeof *rec, cmp_rec);
+        for (size_t i = lo + 1; i < hi && hi - lo <= 32; i++) {
             facet_rec x = rec[i];
             size_t j = i;
-            for (; j > 0 && rec_less(&x, &rec[j - 1]); j--)
+            for (; j > lo && rec_less(&x, &rec[j - 1]); j--)
                 rec[j] = rec[j - 1];
             rec[j] = x;
         }
-        for (size_t i = 0; i < n;) {
-            size_t j = i + 1;
-            while (j < n && cmp_key(rec[j].v, rec[i].v) == 0)
-                j++;
-            chk_facet *f = &c->fc[nf];
-            memcpy(f->v, rec[i].v, sizeof f->v);
-            f->t[0] = (int32_t)(rec[i].tf / nv);
-            f->f[0] = (int8_t)(rec[i].tf % nv);
-            f->t[1] = -1;
-            f->f[1] = -1;
-            f->marker = NOF_NONE;
-            f->kind = 0;
-            f->on_geometry = 0;
-            if (j - i >= 2) {
-                f->t[1] = (int32_t)(rec[i + 1].tf / nv);
-                f->f[1] = (int8_t)(rec[i + 1].tf % nv);
-            }
-            if (j - i > 2) {
-                f->kind |= CHK_FK_NONMANIFOLD;
-                c->r->nonmanifold_facets++;
-            }
-            for (size_t q = i; q < j; q++) {
-                c->tface[rec[q].tf] = (int32_t)nf;
-                if (j - i > 2)
-                    chk_flag(c, rec[q].tf / nv, NOF_CHECK_F_NONMANIFOLD);
-            }
-            if (j - i == 1)
-                f->kind |= CHK_FK_HULL;
-            else if (c->treg[f->t[0]] != c->treg[f->t[1]])
-                f->kind |= CHK_FK_INTERFACE;
-            nf++;
-            i = j;
-        }
+        lo = hi;
     }
-    free(rec);
+    free(bucket);
+    c->fc = chk_big_alloc((nrec + 1) * sizeof *c->fc);
+    if (!c->fc) {
+        chk_big_free(rec);
+        return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
+    }
+    int64_t nf = 0;
+    for (size_t i = 0; i < nrec;) {
+        size_t j = i + 1;
+        while (j < nrec && cmp_key(rec[j].v, rec[i].v) == 0)
+            j++;
+        chk_facet *f = &c->fc[nf];
+        memcpy(f->v, rec[i].v, sizeof f->v);
+        f->t[0] = (int32_t)(rec[i].tf / nv);
+        f->f[0] = (int8_t)(rec[i].tf % nv);
+        f->t[1] = -1;
+        f->f[1] = -1;
+        f->marker = NOF_NONE;
+        f->kind = 0;
+        f->on_geometry = 0;
+        if (j - i >= 2) {
+            f->t[1] = (int32_t)(rec[i + 1].tf / nv);
+            f->f[1] = (int8_t)(rec[i + 1].tf % nv);
+        }
+        if (j - i > 2) {
+            f->kind |= CHK_FK_NONMANIFOLD;
+            c->r->nonmanifold_facets++;
+        }
+        for (size_t q = i; q < j; q++) {
+            c->tface[rec[q].tf] = (int32_t)nf;
+            if (j - i > 2)
+                chk_flag(c, rec[q].tf / nv, NOF_CHECK_F_NONMANIFOLD);
+        }
+        if (j - i == 1)
+            f->kind |= CHK_FK_HULL;
+        else if (c->treg[f->t[0]] != c->treg[f->t[1]])
+            f->kind |= CHK_FK_INTERFACE;
+        nf++;
+        i = j;
+    }
+    chk_big_free(rec);
     c->nf = nf;
     /* explicit boundary entities of the mesh (those with a marker count as boundary) */
     const nof_mesh *m = c->m;
@@ -536,11 +540,6 @@ static int build_incidence(chk_ctx *c)
     for (nof_idx p = 0; p < c->np; p++)
         used += c->used[p];
     c->r->used_points = used;
-    return 0;
-}
-
-static int build_grid(chk_ctx *c)
-{
     if (chk_grid_build(&c->grid, c->dim, c->X, c->np, c->used))
         return nof_error_set(c->err, NOF_ENOMEM, "check: out of memory");
     return 0;
@@ -571,7 +570,7 @@ static int orient_simplices(chk_ctx *c)
  * what two halves write there is disjoint (report fields, facet bytes) or atomic (the
  * element flags).  Below CHK_PARALLEL_MIN simplices the halves run one after the other:
  * the thread and the fresh malloc arena it allocates from cost more than they save
- * (thin-oxide's 2e4 triangles: 4 ms more wall time). */
+ * (on thin-oxide's 2e4 triangles: no shorter, 7 ms more CPU time). */
 #define CHK_PARALLEL_MIN 50000
 typedef int (*chk_step)(chk_ctx *);
 typedef struct chk_half {
@@ -616,7 +615,7 @@ static int join_error(chk_ctx *c, const chk_half *a, const chk_half *b)
     return nof_error_set(c->err, h->rc, "%s", h->err.msg);
 }
 
-/* facets (from the incidences) on one half; point grid and orientations on the other */
+/* facets on one half; incidences, point grid and orientations on the other */
 static int build_pair(chk_ctx *c)
 {
     chk_half a, b;
@@ -624,7 +623,7 @@ static int build_pair(chk_ctx *c)
     half_init(&b, c);
     a.step[0] = build_facets;
     a.step[1] = NULL;
-    b.step[0] = build_grid;
+    b.step[0] = build_incidence;
     b.step[1] = orient_simplices;
     b.step[2] = NULL;
     run_halves(c, &a, &b);
@@ -632,6 +631,9 @@ static int build_pair(chk_ctx *c)
     c->fc = a.c.fc;
     c->nf = a.c.nf;
     c->tface = a.c.tface;
+    c->used = b.c.used;
+    c->vstart = b.c.vstart;
+    c->vinc = b.c.vinc;
     c->grid = b.c.grid;
     c->tsign = b.c.tsign;
     return join_error(c, &a, &b);
@@ -758,8 +760,7 @@ int nof_check_mesh(const nof_mesh *m, const nof_check_options *o, nof_check_repo
     if (o->want_flags)
         r->flags = c.flags;
 
-    if ((rc = build_simplices(&c)) || (rc = build_incidence(&c)) || (rc = build_pair(&c)) ||
-        (rc = checks_pair(&c)))
+    if ((rc = build_simplices(&c)) || (rc = build_pair(&c)) || (rc = checks_pair(&c)))
         goto done;
     /* a check that did not run leaves the verdict open but does not fail it */
     {
