@@ -204,7 +204,8 @@ static int collect_edges(quadtree *q)
 
 /* The constrained Delaunay triangulation of the points with every collected edge locked,
  * each face labelled from its edges' sides: layer and foreign sides first, so that no
- * weaker label can claim a layer cell. */
+ * weaker label can claim a layer cell.  0, 1 when the edges cross (no fill), or
+ * h->fail's code. */
 static int classification_triangulation(quadtree *q)
 {
     const nof_host *h = q->h;
@@ -223,6 +224,11 @@ static int classification_triangulation(quadtree *q)
             rc = k->insert_segment(q->dt, a, b, (int32_t)i);
     }
     free(vof);
+    if (rc == NOF_EGEOM) { /* crossing layer edges: no fill rather than no mesh */
+        h->log(q->st, NOF_LOG_WARN, "2d-quadtree: the layer cells do not form a planar "
+               "subdivision (%s): no quadtree fill", k->error(q->dt));
+        return 1;
+    }
     if (rc)
         return h->fail(q->st, rc, "2d-quadtree: triangulating the layered mesh: %s",
                        k->error(q->dt));
@@ -334,7 +340,9 @@ static int quadtree_run(const nof_host *h, nof_stage *st, nof_mesh *m)
             mincap = fmin(mincap, q.cap[i]);
     }
     if (rc == 0 && nchosen > 0 && (rc = collect_edges(&q)) == 0 &&
-        (rc = classification_triangulation(&q)) == 0) {
+        (rc = classification_triangulation(&q)) == 1)
+        rc = 0; /* no fill, logged */
+    else if (rc == 0 && nchosen > 0) {
         double box[4];
         rc = void_segments(&q, &seg, &nseg, box);
         if (rc == 0 && nseg == 0)

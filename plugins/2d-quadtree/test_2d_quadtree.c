@@ -282,7 +282,7 @@ static void test_build_budget(void **state)
     const qt2_params p = {.size_factor = 1, .gradient = 0.5, .margin = 1, .cap = 1e-3,
                           .max_level = 20, .max_leaves = 1000, .pred = pred()};
     const double box[4] = {0, 0, 1, 1};
-    qt2_segment seg = {{0.5, 0.5}, {0.6, 0.5}, 0.1};
+    qt2_segment seg = {{0.5, 0.5}, {0.6, 0.5}, 0.1, 0};
     qt2_tree t;
     qt2_init(&t, box, p.max_level);
     everywhere w = {p.cap, 0};
@@ -472,6 +472,29 @@ static void test_no_void_after_triangulation(void **state)
     nof_mesh_free(m);
 }
 
+/* Layer elements crossing a boundary entity (no planar subdivision): no fill, but the
+ * mesh is still triangulated. */
+static void test_crossing_layer_edges_fill_nothing(void **state)
+{
+    (void)state;
+    double ytop;
+    nof_mesh *m = layered_cells(10, 4, 1.0, 0.01, 1.5, &ytop);
+    const double p[2] = {0.55, 0.3};
+    nof_idx v;
+    assert_int_equal(nof_mesh_add_point(m, p, NOF_LAYER_NONE, NOF_NONE, 0, &v), 0);
+    /* a triangle from two silicon layer points up into the oxide, across the interface */
+    const nof_idx cols = 11, t[3] = {2 * cols + 5, 2 * cols + 6, v};
+    assert_int_equal(nof_mesh_add_element(m, t, 1, NULL), 0);
+    const nof_idx np0 = m->np;
+    char msg[512];
+    double added = NAN;
+    assert_int_equal(run_quadtree(m, NULL, msg, sizeof msg, &added), 0);
+    assert_true(added == 0);
+    assert_int_equal(m->np, np0);
+    assert_true(m->ne > 0);
+    nof_mesh_free(m);
+}
+
 static void test_bad_parameters(void **state)
 {
     (void)state;
@@ -508,6 +531,7 @@ int main(void)
         cmocka_unit_test(test_fill_stays_in_the_silicon_void),
         cmocka_unit_test(test_materials_choose_the_voids),
         cmocka_unit_test(test_no_void_after_triangulation),
+        cmocka_unit_test(test_crossing_layer_edges_fill_nothing),
         cmocka_unit_test(test_bad_parameters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
