@@ -35,7 +35,7 @@ static const nof_param_decl params[] = {
                               "of the boundary edges there"},
     [P_GRADIENT] = {"gradient", NOF_PT_REAL, "", .def = 0.5, .min = 0, .max = 4,
                     .doc = "growth of the leaf size per unit distance from the void's boundary"},
-    [P_MARGIN] = {"margin", NOF_PT_REAL, "", .def = 1.0, .min = 0.25, .max = 8,
+    [P_MARGIN] = {"margin", NOF_PT_REAL, "", .def = 0.5, .min = 0.25, .max = 8,
                   .doc = "a leaf is kept only when its square grown by this many leaf sizes "
                          "touches no edge of the void's boundary (fronts, interfaces, "
                          "boundaries); the band in between is left to 2d-bmcdt and 2d-refine"},

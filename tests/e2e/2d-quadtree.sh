@@ -11,7 +11,7 @@ PIPE="$TOP/pipelines/2d-noffset.json"
 [ -d "$GEO" ] || { echo "no shared geometries at $GEO"; exit 1; }
 # geometry:bound  (measured with the fill; before it: nmos 107, corner-tests 214,
 # thin-oxide 530, locos 182, trench-igbt 124)
-for case in nmos:75 corner-tests:245 thin-oxide:385 locos:113 trench-igbt:72; do
+for case in nmos:49 corner-tests:246 thin-oxide:370 locos:97 trench-igbt:67; do
     g=${case%%:*}
     bound=${case#*:}
     if ! "$NOFFSET" run "$PIPE" -i "$GEO/$g.poly" -o none -q --report "$WORK/r.json" >"$WORK/log" 2>&1; then
