@@ -488,6 +488,23 @@ static nof_mesh *jittered_grid(int k, uint64_t seed, int32_t regions)
     return m;
 }
 
+/* Flips the diagonal of the square made of triangles t and t + 1 of a jittered grid. */
+static void flip_square(nof_mesh *m, nof_idx t)
+{
+    nof_idx *A = m->elem + 3 * t, *B = m->elem + 3 * (t + 1);
+    if (A[2] == B[2]) { /* a b d + b c d -> a b c + a c d */
+        nof_idx a = A[0], b = A[1], d = A[2], cc = B[1];
+        nof_idx n1[3] = {a, b, cc}, n2[3] = {a, cc, d};
+        memcpy(A, n1, sizeof n1);
+        memcpy(B, n2, sizeof n2);
+    } else { /* a b c + a c d -> a b d + b c d */
+        nof_idx a = A[0], b = A[1], cc = A[2], d = B[2];
+        nof_idx n1[3] = {a, b, d}, n2[3] = {b, cc, d};
+        memcpy(A, n1, sizeof n1);
+        memcpy(B, n2, sizeof n2);
+    }
+}
+
 static void test_random_grids(void **state)
 {
     (void)state;
@@ -506,21 +523,7 @@ static void test_random_grids(void **state)
         nof_check_report_free(&r);
         /* flip the diagonal of one square: exactly its two triangles violate */
         nof_idx t = 2 * (k * (k / 2) + k / 3);
-        nof_idx *A = m->elem + 3 * t, *B = m->elem + 3 * (t + 1);
-        nof_idx q[4];
-        if (A[2] == B[2]) { /* a b d + b c d -> a b c + a c d */
-            nof_idx a = A[0], b = A[1], d = A[2], cc = B[1];
-            nof_idx n1[3] = {a, b, cc}, n2[3] = {a, cc, d};
-            memcpy(q, n1, sizeof n1);
-            memcpy(A, n1, sizeof n1);
-            memcpy(B, n2, sizeof n2);
-        } else { /* a b c + a c d -> a b d + b c d */
-            nof_idx a = A[0], b = A[1], cc = A[2], d = B[2];
-            nof_idx n1[3] = {a, b, d}, n2[3] = {b, cc, d};
-            memcpy(A, n1, sizeof n1);
-            memcpy(B, n2, sizeof n2);
-        }
-        (void)q;
+        flip_square(m, t);
         run(m, NULL, &r);
         assert_int_equal(r.valid, 1);
         assert_int_equal(r.delaunay_elements, 2);
@@ -579,19 +582,7 @@ static void test_two_threads_same_report(void **state)
     (void)state;
     nof_mesh *m = jittered_grid(170, 5, 2); /* 57800 triangles, two regions */
     /* plant violations: a flipped diagonal (Delaunay, Box) and an inverted triangle */
-    nof_idx t = 2 * (170 * 60 + 20);
-    nof_idx *A = m->elem + 3 * t, *B = m->elem + 3 * (t + 1);
-    if (A[2] == B[2]) {
-        nof_idx a = A[0], b = A[1], d = A[2], cc = B[1];
-        nof_idx n1[3] = {a, b, cc}, n2[3] = {a, cc, d};
-        memcpy(A, n1, sizeof n1);
-        memcpy(B, n2, sizeof n2);
-    } else {
-        nof_idx a = A[0], b = A[1], cc = A[2], d = B[2];
-        nof_idx n1[3] = {a, b, d}, n2[3] = {b, cc, d};
-        memcpy(A, n1, sizeof n1);
-        memcpy(B, n2, sizeof n2);
-    }
+    flip_square(m, 2 * (170 * 60 + 20));
     nof_idx *I = m->elem + 3 * (2 * (170 * 120 + 90));
     nof_idx s = I[1];
     I[1] = I[2];
