@@ -564,7 +564,7 @@ static int orient_simplices(chk_ctx *c)
 
 /* ---- entry ---------------------------------------------------------------------------- */
 
-/* Steps that share no written state run two at a time (nof_run_pair): each half works on
+/* Checks that share no written state run two at a time (nof_run_pair): each half works on
  * its own copy of the context, so the fields a step sets and the error it records are
  * its own until the halves are joined; the arrays the copies point to are shared, and
  * what two halves write there is disjoint (report fields, facet bytes) or atomic (the
@@ -613,30 +613,6 @@ static int join_error(chk_ctx *c, const chk_half *a, const chk_half *b)
     if (!h)
         return 0;
     return nof_error_set(c->err, h->rc, "%s", h->err.msg);
-}
-
-/* facets on one half; incidences, point grid and orientations on the other */
-static int build_pair(chk_ctx *c)
-{
-    chk_half a, b;
-    half_init(&a, c);
-    half_init(&b, c);
-    a.step[0] = build_facets;
-    a.step[1] = NULL;
-    b.step[0] = build_incidence;
-    b.step[1] = orient_simplices;
-    b.step[2] = NULL;
-    run_halves(c, &a, &b);
-    /* the fields each set (also after an error: ctx_free releases them) */
-    c->fc = a.c.fc;
-    c->nf = a.c.nf;
-    c->tface = a.c.tface;
-    c->used = b.c.used;
-    c->vstart = b.c.vstart;
-    c->vinc = b.c.vinc;
-    c->grid = b.c.grid;
-    c->tsign = b.c.tsign;
-    return join_error(c, &a, &b);
 }
 
 /* validity, conformity and the Box check on one half, Delaunay and quality on the other
@@ -760,7 +736,10 @@ int nof_check_mesh(const nof_mesh *m, const nof_check_options *o, nof_check_repo
     if (o->want_flags)
         r->flags = c.flags;
 
-    if ((rc = build_simplices(&c)) || (rc = build_pair(&c)) || (rc = checks_pair(&c)))
+    /* the tables one after the other: at 1e6 triangles the facet records alone are 80 MB,
+     * and building the incidences and the grid beside them raised the peak by 15% */
+    if ((rc = build_simplices(&c)) || (rc = build_facets(&c)) || (rc = build_incidence(&c)) ||
+        (rc = orient_simplices(&c)) || (rc = checks_pair(&c)))
         goto done;
     /* a check that did not run leaves the verdict open but does not fail it */
     {
