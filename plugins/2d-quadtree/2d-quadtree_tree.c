@@ -125,7 +125,17 @@ int qt2_add_leaf(qt2_tree *t, uint64_t key)
         t->leaf_cap = cap;
     }
     t->leaf[t->nleaf++] = key;
-    return hash_set(t, key, 1);
+    int rc = hash_set(t, key, 1);
+    /* its ancestors as split squares, so that balancing stops at the first square it
+     * knows (up to the first ancestor already marked: amortised O(1)) */
+    for (int l = QT2_LEVEL(key) - 1; l >= 0 && rc == 0; l--) {
+        const int sh = QT2_LEVEL(key) - l;
+        const uint64_t anc = QT2_KEY(l, QT2_IX(key) >> sh, QT2_IY(key) >> sh);
+        if (hash_state(t, anc) == 2)
+            break;
+        rc = hash_set(t, anc, 2);
+    }
+    return rc;
 }
 
 void qt2_leaf_box(const qt2_tree *t, uint64_t key, double *box)
@@ -435,12 +445,18 @@ int qt2_balance(qt2_tree *t, size_t max_leaves)
                 const int64_t nx = ix + dir[d][0], ny = iy + dir[d][1];
                 if (nx < 0 || ny < 0 || nx >= lim || ny >= lim)
                     continue;
-                if (hash_state(t, QT2_KEY(l - 1, (uint64_t)nx >> 1, (uint64_t)ny >> 1)) == 1)
+                /* the square of the neighbour's size or the first coarser one known:
+                 * a kept leaf or a split square ends the search */
+                if (hash_state(t, QT2_KEY(l, (uint64_t)nx, (uint64_t)ny)) ||
+                    hash_state(t, QT2_KEY(l - 1, (uint64_t)nx >> 1, (uint64_t)ny >> 1)))
                     continue;
                 for (int a = l - 2; a >= 0; a--) {
                     uint64_t anc = QT2_KEY(a, (uint64_t)nx >> (l - a), (uint64_t)ny >> (l - a));
-                    if (hash_state(t, anc) != 1)
+                    const int st = hash_state(t, anc);
+                    if (st == 0)
                         continue;
+                    if (st == 2)
+                        break;
                     /* split down the path to the neighbour until level l - 1 */
                     for (int b = a; b < l - 1 && rc == 0; b++)
                         rc = split_leaf(t, lists,
