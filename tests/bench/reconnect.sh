@@ -4,7 +4,8 @@
 # pipelines/2d-reconnect.json (B: the layers grown inside the boundary grid's CDT with
 # local reconnection, thesis 3.5) on every public 2D geometry, median of RUNS runs (each
 # its own process, through `noffset bench --json`).
-#   layer growth  2d-noffset + 2d-triangulation (A) vs 2d-reconnect (B), median ms
+#   layer growth  2d-noffset + 2d-triangulation or 2d-quadtree (A; the quadtree also
+#                 fills the isotropic silicon) vs 2d-reconnect (B), median ms
 #   bmcdt, refine the later stages, median ms; total = all stages
 #   layers        deepest layer; fronts = front edges 2d-bmcdt received (locked by B,
 #                 of them recovered by swapping), kept = fraction 2d-bmcdt did not split
@@ -85,7 +86,11 @@ for g in names:
     rows = next(iter(rows.values()))
     for i, flow in enumerate(("A noffset", "B reconnect")):
         if i == 0:
-            grow = [med(rows, "time 2d-noffset [ms]", 0), med(rows, "time 2d-triangulation [ms]", 0)]
+            # the voids are triangulated by 2d-triangulation, or by 2d-quadtree (which
+            # also fills the isotropic silicon) in the shipped pipeline
+            voids = [med(rows, f"time {p} [ms]", 0) for p in ("2d-triangulation", "2d-quadtree")]
+            grow = [med(rows, "time 2d-noffset [ms]", 0), sum(v for v in voids if v is not None)
+                    if any(v is not None for v in voids) else None]
             growth = None if None in grow else sum(grow)
             layers = med(rows, "2d-noffset: max_layer", 0)
             swapped = ""
@@ -101,7 +106,7 @@ for g in names:
               if len(r.split()) == 4 and int(r.split()[3]) > 0]
         kept = med(rows, "2d-bmcdt: front_edges_kept_fraction", i)
         mem = med(rows, "peak memory [MB]", i)
-        verdict = med(rows, "check verdict.bmcdt", i)
+        verdict = med(rows, "check.verdict.bmcdt", i)
         table.append([
             g if i == 0 else "", flow, fmt(growth, "{:.1f}"),
             fmt(med(rows, "time 2d-bmcdt [ms]", i), "{:.1f}"),
