@@ -23,6 +23,32 @@ static double support_rand(unsigned *state)
     return (*state >> 8) / 16777216.0;
 }
 
+/* The boundary entities of a stack whose layer k has the points k (nx + 1) + i,
+ * i = 0 .. nx, and whose top face the points top0 + i: the bottom face (marker 1), the
+ * top face (marker 3) and the sides (marker 2, cut at the layers) as geometry segments of
+ * region 1, the front edges of layers 1..K as locked pure constraints (NOF_BF_FRONT). */
+static void support_stack_entities(nof_mesh *m, int nx, int K, nof_idx top0)
+{
+    const int cols = nx + 1;
+    for (int i = 0; i < nx; i++) {
+        nof_idx v[2] = {i, i + 1};
+        nof_mesh_add_boundary(m, v, 1, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
+        nof_idx w[2] = {top0 + i + 1, top0 + i};
+        nof_mesh_add_boundary(m, w, 3, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
+    }
+    for (int k = 0; k <= K; k++) {
+        nof_idx up_r[2] = {k * cols + nx, k < K ? (k + 1) * cols + nx : top0 + nx};
+        nof_idx dn_l[2] = {k < K ? (k + 1) * cols : top0, k * cols};
+        nof_mesh_add_boundary(m, up_r, 2, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
+        nof_mesh_add_boundary(m, dn_l, 2, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
+    }
+    for (int k = 1; k <= K; k++)
+        for (int i = 0; i < nx; i++) {
+            nof_idx v[2] = {k * cols + i, k * cols + i + 1};
+            nof_mesh_add_boundary(m, v, NOF_NONE, 1, 1, NOF_BF_FRONT | NOF_BF_LOCKED, NULL);
+        }
+}
+
 /* A W x H box (region 1, material Silicon) with K layers grown from its bottom face
  * (marker 1): column points x_i = i W / nx, layer k at y_k = h (f^k - 1) / (f - 1), the
  * top face (marker 3) cut at the same x_i, the sides (marker 2) cut at the layer heights.
@@ -56,23 +82,7 @@ static nof_mesh *support_layered_box(int nx, int K, double W, double H, double h
         double x[2] = {W * i / nx, H};
         nof_mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, NOF_PF_INPUT | NOF_PF_BOUNDARY, NULL);
     }
-    for (int i = 0; i < nx; i++) {
-        nof_idx v[2] = {i, i + 1};
-        nof_mesh_add_boundary(m, v, 1, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
-        nof_idx w[2] = {top0 + i + 1, top0 + i};
-        nof_mesh_add_boundary(m, w, 3, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
-    }
-    for (int k = 0; k <= K; k++) {
-        nof_idx up_r[2] = {k * cols + nx, k < K ? (k + 1) * cols + nx : top0 + nx};
-        nof_idx dn_l[2] = {k < K ? (k + 1) * cols : top0, k * cols};
-        nof_mesh_add_boundary(m, up_r, 2, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
-        nof_mesh_add_boundary(m, dn_l, 2, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
-    }
-    for (int k = 1; k <= K; k++)
-        for (int i = 0; i < nx; i++) {
-            nof_idx v[2] = {k * cols + i, k * cols + i + 1};
-            nof_mesh_add_boundary(m, v, NOF_NONE, 1, 1, NOF_BF_FRONT | NOF_BF_LOCKED, NULL);
-        }
+    support_stack_entities(m, nx, K, top0);
     double s[2] = {W / 2, (y + H) / 2};
     nof_mesh_add_seed(m, s, 1);
     return m;

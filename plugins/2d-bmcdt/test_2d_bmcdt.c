@@ -210,22 +210,7 @@ static void test_split_columns_lean_like_the_legs(void **state)
         const double x[2] = {s * u[0] + H * n[0], s * u[1] + H * n[1]};
         nof_mesh_add_point(m, x, NOF_LAYER_NONE, NOF_NONE, NOF_PF_INPUT | NOF_PF_BOUNDARY, NULL);
     }
-    for (int i = 0; i < nx; i++) {
-        nof_idx v[2] = {i, i + 1}, t[2] = {top0 + i + 1, top0 + i};
-        nof_mesh_add_boundary(m, v, 1, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
-        nof_mesh_add_boundary(m, t, 3, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
-    }
-    for (int k = 0; k <= K; k++) {
-        nof_idx r[2] = {k * cols + nx, k < K ? (k + 1) * cols + nx : top0 + nx};
-        nof_idx l[2] = {k < K ? (k + 1) * cols : top0, k * cols};
-        nof_mesh_add_boundary(m, r, 2, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
-        nof_mesh_add_boundary(m, l, 2, 1, NOF_NONE, NOF_BF_GEOMETRY | NOF_BF_LOCKED, NULL);
-    }
-    for (int k = 1; k <= K; k++)
-        for (int i = 0; i < nx; i++) {
-            nof_idx v[2] = {k * cols + i, k * cols + i + 1};
-            nof_mesh_add_boundary(m, v, NOF_NONE, 1, 1, NOF_BF_FRONT | NOF_BF_LOCKED, NULL);
-        }
+    support_stack_entities(m, nx, K, top0);
     /* the opposing front, 1/20 of the last layer above it, columns shifted by a third */
     const double yo = ylast + 0.05 * h / f;
     const nof_idx base = m->np;
