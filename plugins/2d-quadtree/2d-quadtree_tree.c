@@ -488,7 +488,8 @@ int qt2_balance(qt2_tree *t, size_t max_leaves)
             for (size_t i = 0; i < lists[l].n; i++)
                 if (hash_state(t, lists[l].k[i]) == 1)
                     t->leaf[t->nleaf++] = lists[l].k[i];
-        qsort(t->leaf, t->nleaf, sizeof *t->leaf, cmp_u64);
+        if (t->nleaf > 1) /* no leaf kept: t->leaf may be NULL, which qsort must not get */
+            qsort(t->leaf, t->nleaf, sizeof *t->leaf, cmp_u64);
         size_t u = 0;
         for (size_t i = 0; i < t->nleaf; i++)
             if (u == 0 || t->leaf[i] != t->leaf[u - 1])

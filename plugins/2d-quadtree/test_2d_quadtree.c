@@ -276,6 +276,25 @@ static void test_build_keeps_margin_size_and_cap(void **state)
     }
 }
 
+/* A tree that keeps no leaf (a void too small for the size field, e.g. a unit square with
+ * no sizing): balancing and the vertex list are empty, not undefined behaviour (UBSan
+ * stopped the pipeline on such a square at a qsort of the NULL leaf array). */
+static void test_empty_tree(void **state)
+{
+    (void)state;
+    const double box[4] = {0, 0, 1, 1};
+    qt2_tree t;
+    qt2_init(&t, box, 8);
+    assert_int_equal(qt2_balance(&t, 1000), 0);
+    assert_int_equal(t.nleaf, 0);
+    double *xy = NULL;
+    size_t n = 1;
+    assert_int_equal(qt2_vertices(&t, &xy, &n), 0);
+    assert_int_equal(n, 0);
+    free(xy);
+    qt2_free(&t);
+}
+
 static void test_build_budget(void **state)
 {
     (void)state;
@@ -528,6 +547,7 @@ int main(void)
         cmocka_unit_test(test_box_segment_touch_is_exact),
         cmocka_unit_test(test_build_keeps_margin_size_and_cap),
         cmocka_unit_test(test_build_budget),
+        cmocka_unit_test(test_empty_tree),
         cmocka_unit_test(test_fill_stays_in_the_silicon_void),
         cmocka_unit_test(test_materials_choose_the_voids),
         cmocka_unit_test(test_no_void_after_triangulation),
