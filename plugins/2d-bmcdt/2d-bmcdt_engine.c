@@ -505,15 +505,14 @@ static int split_locked(bmcdt_engine *e, nof_idx a, nof_idx b, const double *tow
 {
     *split = 0;
     nof_idx h = e->k->find_edge(e->dt, a, b);
-    if (h < 0 || !e->k->edge_locked(e->dt, h, NULL, NULL))
+    int32_t tag = NOF_NONE;
+    if (h < 0 || !e->k->edge_locked(e->dt, h, &tag, NULL))
         return 0;
     if (e->k->nvertices(e->dt) >= e->max_points)
         return e->h->fail(e->st, NOF_EALGO,
                           "point budget of %d exhausted while restoring the BMCD (%d points "
                           "added); raise max_points", (int)e->max_points, (int)e->counts.points);
     double x[2];
-    int32_t tag = NOF_NONE;
-    e->k->edge_locked(e->dt, h, &tag, NULL);
     split_point(e, a, b, toward, tag_is_geometry(e, tag) ? NOF_NONE : lean_from, x);
     int rc = place_on_edge(e, a, b, x, split);
     if (rc == 0 && !*split && toward) { /* the projection failed: the midpoint */

@@ -326,7 +326,7 @@ static int quadtree_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     qt2_segment *seg = NULL;
     double *vxy = NULL;
     size_t nseg = 0, nv = 0;
-    int nchosen = 0, depth = 0;
+    int nchosen = 0;
     int rc = q.chosen && q.cap ? 0 : h->fail(st, NOF_ENOMEM, "2d-quadtree: out of memory");
     if (rc == 0)
         rc = choose_regions(&q, h->param_str(st, P_MATERIALS), &nchosen);
@@ -339,10 +339,12 @@ static int quadtree_run(const nof_host *h, nof_stage *st, nof_mesh *m)
         if (q.chosen[i])
             mincap = fmin(mincap, q.cap[i]);
     }
-    if (rc == 0 && nchosen > 0 && (rc = collect_edges(&q)) == 0 &&
-        (rc = classification_triangulation(&q)) == 1)
-        rc = 0; /* no fill, logged */
-    else if (rc == 0 && nchosen > 0) {
+    int fill = rc == 0 && nchosen > 0;
+    if (fill && (rc = collect_edges(&q)) == 0 && (rc = classification_triangulation(&q)) == 1) {
+        rc = 0; /* crossing layer edges: no fill, logged */
+        fill = 0;
+    }
+    if (fill && rc == 0) {
         double box[4];
         rc = void_segments(&q, &seg, &nseg, box);
         if (rc == 0 && nseg == 0)
@@ -350,10 +352,8 @@ static int quadtree_run(const nof_host *h, nof_stage *st, nof_mesh *m)
                                      "the layered mesh, before 2d-triangulation)");
         if (rc == 0 && nseg > 0) {
             qt2_init(&tree, box, QT2_MAX_LEVEL);
-            depth = (int)h->param_int(st, P_MAX_DEPTH);
-            const int exact = qt2_exact_levels(&tree);
+            const int depth = (int)h->param_int(st, P_MAX_DEPTH), exact = qt2_exact_levels(&tree);
             tree.max_level = depth < exact ? depth : exact;
-            depth = tree.max_level;
             const qt2_params p = {
                 .size_factor = h->param_real(st, P_SIZE_FACTOR),
                 .gradient = h->param_real(st, P_GRADIENT),
@@ -392,7 +392,7 @@ static int quadtree_run(const nof_host *h, nof_stage *st, nof_mesh *m)
     if (rc == 0) {
         h->log(st, NOF_LOG_INFO,
                "2d-quadtree: %zu leaves (deepest level %d), %zu points added in %d regions; "
-               "quadtree %.1f ms, triangulation %.1f ms", tree.nleaf, depth, nv, nchosen,
+               "quadtree %.1f ms, triangulation %.1f ms", tree.nleaf, tree.max_level, nv, nchosen,
                1e3 * (t1 - t0), 1e3 * (h->wtime() - t1));
         h->report(st, "regions", nchosen);
         h->report(st, "void_edges", (double)nseg);
