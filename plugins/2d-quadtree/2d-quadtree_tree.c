@@ -114,17 +114,26 @@ static int hash_set(qt2_tree *t, uint64_t key, uint8_t state)
     return 0;
 }
 
+/* Room for one more key in *k (n used, *cap allocated; size_t counts: a tree may hold
+ * more keys than nof_array_reserve's nof_idx). */
+static int push_key(uint64_t **k, size_t *n, size_t *cap, uint64_t key)
+{
+    if (*n == *cap) {
+        size_t c = *cap ? 2 * *cap : 256;
+        uint64_t *nk = realloc(*k, c * sizeof *nk);
+        if (!nk)
+            return NOF_ENOMEM;
+        *k = nk;
+        *cap = c;
+    }
+    (*k)[(*n)++] = key;
+    return 0;
+}
+
 int qt2_add_leaf(qt2_tree *t, uint64_t key)
 {
-    if (t->nleaf == t->leaf_cap) {
-        size_t cap = t->leaf_cap ? 2 * t->leaf_cap : 1024;
-        uint64_t *l = realloc(t->leaf, cap * sizeof *l);
-        if (!l)
-            return NOF_ENOMEM;
-        t->leaf = l;
-        t->leaf_cap = cap;
-    }
-    t->leaf[t->nleaf++] = key;
+    if (push_key(&t->leaf, &t->nleaf, &t->leaf_cap, key))
+        return NOF_ENOMEM;
     int rc = hash_set(t, key, 1);
     /* its ancestors as split squares, so that balancing stops at the first square it
      * knows (up to the first ancestor already marked: amortised O(1)) */
@@ -394,19 +403,7 @@ typedef struct level_list {
     size_t n, cap;
 } level_list;
 
-static int list_push(level_list *L, uint64_t key)
-{
-    if (L->n == L->cap) {
-        size_t cap = L->cap ? 2 * L->cap : 256;
-        uint64_t *k = realloc(L->k, cap * sizeof *k);
-        if (!k)
-            return NOF_ENOMEM;
-        L->k = k;
-        L->cap = cap;
-    }
-    L->k[L->n++] = key;
-    return 0;
-}
+static int list_push(level_list *L, uint64_t key) { return push_key(&L->k, &L->n, &L->cap, key); }
 
 /* Splits the kept leaf `key` into its four children (kept). */
 static int split_leaf(qt2_tree *t, level_list *lists, uint64_t key, size_t *alive, size_t max)
